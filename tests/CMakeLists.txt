@@ -1,0 +1,29 @@
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test)
+
+set(MARIONETTE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# marionette_add_test(NAME SOURCES a.cpp... LIBS lib...): one Qt Test executable run by ctest
+# headless, with the paths of the bundled robots, the shared robots and the test data compiled in.
+function(marionette_add_test name)
+  cmake_parse_arguments(arg "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE Qt6::Test ${arg_LIBS})
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common")
+  target_compile_definitions(${name} PRIVATE
+    MARIONETTE_ROBOTS_DIR="${MARIONETTE_SOURCE_ROBOTS}"
+    MARIONETTE_SHARED_ROBOTS_DIR="${MARIONETTE_SHARED_ROBOTS}"
+    MARIONETTE_TEST_DATA_DIR="${MARIONETTE_TEST_DATA_DIR}"
+    MARIONETTE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  marionette_warnings(${name})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 900)
+endfunction()
+
+add_subdirectory(engine)
+if(MARIONETTE_BUILD_UI AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/ui/CMakeLists.txt")
+  add_subdirectory(ui)
+endif()
+add_subdirectory(cli)
+if(MARIONETTE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
