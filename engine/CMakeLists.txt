@@ -1,0 +1,26 @@
+# The engine: robot model, kinematics, inverse kinematics and motion. Eigen and urdfdom, no Qt.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
+
+add_library(marionette_engine STATIC
+  src/model.cpp
+  src/urdf.cpp
+  src/kinematics.cpp
+)
+target_include_directories(marionette_engine PUBLIC include)
+target_link_libraries(marionette_engine
+  PUBLIC Eigen3::Eigen
+  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 PkgConfig::CONSOLE_BRIDGE)
+set_target_properties(marionette_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
+marionette_warnings(marionette_engine)
+
+# The engine never sees Qt: no Qt include path is given to it, and this check fails the build
+# as soon as a file of the engine includes a Qt header.
+add_custom_target(marionette_engine_no_qt
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckNoQt.cmake
+  COMMENT "Checking that engine/ includes no Qt header"
+  VERBATIM)
+add_dependencies(marionette_engine marionette_engine_no_qt)

@@ -1,0 +1,42 @@
+#pragma once
+// Loading a robot model from URDF (through urdfdom), with mesh URIs resolved to files.
+
+#include "marionette/model.hpp"
+#include "marionette/result.hpp"
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace marionette {
+
+struct UrdfOptions {
+    // Package roots searched for package://PKG/REST, in order, before ROS_PACKAGE_PATH and the
+    // ancestors of the URDF's folder. A root R resolves PKG/REST as R/PKG/REST, or as R/REST when
+    // R itself is named PKG.
+    std::vector<std::string> packagePaths;
+    bool useRosPackagePath = true; // also search the folders listed in $ROS_PACKAGE_PATH
+};
+
+struct LoadedModel {
+    std::shared_ptr<const Model> model;
+    std::vector<Warning> warnings; // unresolved meshes and textures, each naming the link and URI
+};
+
+// Loads a URDF file. Errors name the file, the element (with its line) and the reason.
+// Planar and floating joints are rejected: in Marionette the robot floats and one anchor link
+// is fixed in the world instead.
+Result<LoadedModel> loadUrdfFile(const std::string& path, const UrdfOptions& options = {});
+
+// Loads URDF text; `sourceName` names it in messages, `baseDir` resolves relative mesh paths.
+Result<LoadedModel> loadUrdfString(std::string_view xml, const std::string& sourceName,
+                                   const std::string& baseDir, const UrdfOptions& options = {});
+
+// Resolves a mesh or texture URI (package://, package:///, file://, absolute or relative) to an
+// existing file, matching the file name case-insensitively when the exact case is absent.
+// Returns an empty string when nothing matches.
+std::string resolveResourceUri(std::string_view uri, const std::string& urdfDir,
+                               const UrdfOptions& options);
+
+} // namespace marionette
