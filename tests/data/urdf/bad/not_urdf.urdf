@@ -1,0 +1,4 @@
+<?xml version="1.0"?>
+<sdf version="1.6">
+  <model name="box"><link name="base"/></model>
+</sdf>

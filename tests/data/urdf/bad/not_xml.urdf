@@ -1,0 +1,4 @@
+<robot name="broken">
+  <link name="base">
+  </lnk>
+</robot>
