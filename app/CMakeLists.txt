@@ -1,0 +1,18 @@
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_executable(marionette-cli
+  cli/main.cpp
+  cli/arguments.cpp
+  cli/info.cpp
+)
+target_include_directories(marionette-cli PRIVATE cli)
+target_link_libraries(marionette-cli PRIVATE marionette_engine nlohmann_json::nlohmann_json)
+target_compile_definitions(marionette-cli PRIVATE MARIONETTE_VERSION="${MARIONETTE_VERSION}")
+marionette_warnings(marionette-cli)
+# render needs the renderer (ui/), absent when MARIONETTE_BUILD_UI is off
+if(TARGET marionette_render)
+  target_sources(marionette-cli PRIVATE cli/render.cpp)
+  target_link_libraries(marionette-cli PRIVATE marionette_render)
+  target_compile_definitions(marionette-cli PRIVATE MARIONETTE_HAVE_RENDER)
+endif()
+install(TARGETS marionette-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,15 @@
+#pragma once
+// The subcommands of marionette-cli. Each takes the arguments after its name and returns the
+// process exit code: 0 success, 1 a negative verdict (e.g. an infeasible motion), 2 bad input.
+
+#include <string>
+#include <vector>
+
+namespace marionette::cli {
+
+using Arguments = std::vector<std::string>;
+
+int runInfo(const Arguments& args);
+int runRender(const Arguments& args); // needs MARIONETTE_HAVE_RENDER
+
+} // namespace marionette::cli

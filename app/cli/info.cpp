@@ -1,0 +1,177 @@
+// marionette-cli info: what a URDF describes, as Marionette understands it.
+
+#include "arguments.hpp"
+#include "commands.hpp"
+
+#include <marionette/kinematics.hpp>
+#include <marionette/urdf.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace marionette::cli {
+
+namespace {
+
+nlohmann::json finiteOrNull(double value)
+{
+    return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+std::string unitOf(const Joint& joint)
+{
+    return joint.type == JointType::Prismatic ? "m" : "rad";
+}
+
+std::string formatNumber(double value)
+{
+    std::ostringstream text;
+    text << std::setprecision(6) << value;
+    return text.str();
+}
+
+std::string describeJoint(const Model& model, const Joint& joint)
+{
+    std::ostringstream text;
+    text << joint.name << " [" << toString(joint.type);
+    if (joint.movable()) {
+        text << ", axis " << formatNumber(joint.axis.x()) << " " << formatNumber(joint.axis.y()) << " " << formatNumber(joint.axis.z());
+        if (joint.limits.bounded())
+            text << ", " << formatNumber(joint.limits.lower) << " … " << formatNumber(joint.limits.upper) << " " << unitOf(joint);
+        else
+            text << ", unbounded";
+        if (std::isfinite(joint.limits.velocity))
+            text << ", " << formatNumber(joint.limits.velocity) << " " << unitOf(joint) << "/s";
+        if (joint.isMimic())
+            text << ", mimics " << model.joints[joint.mimicOf].name << " (× " << formatNumber(joint.multiplier) << " + " << formatNumber(joint.offset) << ")";
+    }
+    text << "]";
+    return text.str();
+}
+
+void printTree(const Model& model, int link, int depth, std::ostream& out)
+{
+    const Link& l = model.links[link];
+    out << std::string(2 * depth, ' ') << l.name;
+    if (l.mass > 0.0)
+        out << "  " << formatNumber(l.mass) << " kg";
+    out << "\n";
+    for (const int j : l.childJoints) {
+        out << std::string(2 * depth + 2, ' ') << "└ " << describeJoint(model, model.joints[j]) << "\n";
+        printTree(model, model.joints[j].childLink, depth + 2, out);
+    }
+}
+
+} // namespace
+
+int runInfo(const Arguments& args)
+{
+    ArgumentParser parser("marionette-cli info", "marionette-cli info ROBOT.urdf [--package-path DIR]... [--json]\n\n"
+                                                 "Prints the link tree, the joints with their type, axis and limits (rad or m), mimic\n"
+                                                 "relations, the degrees of freedom, the total mass (kg), the centre of mass at the\n"
+                                                 "zero pose (m, in the root link's frame) and the meshes that do not resolve.");
+    parser.addOption("--package-path", "a package root for package:// URIs (repeatable)", "DIR");
+    parser.addFlag("--json", "print one JSON object instead of text");
+    if (!parser.parse(args)) {
+        std::cerr << "marionette-cli info: " << parser.error() << "\n";
+        return 2;
+    }
+    if (parser.helpRequested()) {
+        std::cout << parser.helpText();
+        return 0;
+    }
+    if (parser.positionals().size() != 1) {
+        std::cerr << "marionette-cli info: expected one URDF file, got " << parser.positionals().size() << "\n" << parser.helpText();
+        return 2;
+    }
+
+    UrdfOptions options;
+    options.packagePaths = parser.values("--package-path");
+    const auto loaded = loadUrdfFile(parser.positionals().front(), options);
+    if (!loaded) {
+        std::cerr << "marionette-cli info: " << loaded.error().message() << "\n";
+        return 2;
+    }
+    const Model& model = *loaded->model;
+    for (const Warning& warning : loaded->warnings)
+        std::cerr << "warning: " << warning.message() << "\n";
+
+    KinematicsData data(model);
+    forwardKinematics(model, data, Eigen::VectorXd::Zero(model.dofCount()));
+    const Eigen::Vector3d com = model.totalMass > 0.0 ? centerOfMass(model, data, 0) : Eigen::Vector3d::Zero();
+
+    std::vector<std::string> unresolved;
+    for (const Warning& warning : loaded->warnings)
+        unresolved.push_back(warning.where + ": " + warning.reason);
+
+    if (parser.has("--json")) {
+        nlohmann::json json;
+        json["name"] = model.name;
+        json["file"] = model.sourcePath;
+        json["root"] = model.links.front().name;
+        json["links"] = nlohmann::json::array();
+        for (const Link& link : model.links) {
+            json["links"].push_back({{"name", link.name},
+                                     {"parent", link.parentLink < 0 ? nlohmann::json(nullptr) : nlohmann::json(model.links[link.parentLink].name)},
+                                     {"mass", link.mass},
+                                     {"visuals", link.visuals.size()},
+                                     {"collisions", link.collisions.size()}});
+        }
+        json["joints"] = nlohmann::json::array();
+        for (const Joint& joint : model.joints) {
+            nlohmann::json mimic = nullptr;
+            if (joint.isMimic())
+                mimic = {{"joint", model.joints[joint.mimicOf].name}, {"multiplier", joint.multiplier}, {"offset", joint.offset}};
+            json["joints"].push_back({{"name", joint.name},
+                                      {"type", std::string(toString(joint.type))},
+                                      {"parent", model.links[joint.parentLink].name},
+                                      {"child", model.links[joint.childLink].name},
+                                      {"axis", {joint.axis.x(), joint.axis.y(), joint.axis.z()}},
+                                      {"lower", joint.movable() ? finiteOrNull(joint.limits.lower) : nlohmann::json(nullptr)},
+                                      {"upper", joint.movable() ? finiteOrNull(joint.limits.upper) : nlohmann::json(nullptr)},
+                                      {"velocity", joint.movable() ? finiteOrNull(joint.limits.velocity) : nlohmann::json(nullptr)},
+                                      {"effort", joint.movable() ? finiteOrNull(joint.limits.effort) : nlohmann::json(nullptr)},
+                                      {"unit", joint.movable() ? unitOf(joint) : std::string()},
+                                      {"mimic", mimic}});
+        }
+        json["dof"] = model.dofCount();
+        json["mass"] = model.totalMass;
+        json["com"] = {com.x(), com.y(), com.z()};
+        json["com_frame"] = model.links.front().name;
+        json["units"] = {{"length", "m"}, {"angle", "rad"}, {"mass", "kg"}};
+        json["loops"] = nlohmann::json::array();
+        for (const auto& loop : model.loopFrames)
+            json["loops"].push_back({{"name", loop.name}, {"first", model.links[loop.first].name}, {"second", model.links[loop.second].name}});
+        json["unresolved_meshes"] = unresolved;
+        std::cout << json.dump(2) << "\n";
+        return 0;
+    }
+
+    int counts[4] = {0, 0, 0, 0};
+    int mimics = 0;
+    for (const Joint& joint : model.joints) {
+        ++counts[static_cast<int>(joint.type)];
+        mimics += joint.isMimic() ? 1 : 0;
+    }
+    std::cout << "robot '" << model.name << "' (" << model.sourcePath << ")\n"
+              << model.linkCount() << " links, " << model.jointCount() << " joints: " << counts[0] << " revolute, " << counts[1]
+              << " continuous, " << counts[2] << " prismatic, " << counts[3] << " fixed; " << mimics << " mimic\n"
+              << model.dofCount() << " degrees of freedom\n"
+              << "total mass " << formatNumber(model.totalMass) << " kg\n"
+              << "centre of mass at the zero pose: " << formatNumber(com.x()) << " " << formatNumber(com.y()) << " " << formatNumber(com.z())
+              << " m in the frame of root link '" << model.links.front().name << "'\n";
+    for (const auto& loop : model.loopFrames)
+        std::cout << "loop '" << loop.name << "': " << model.links[loop.first].name << " ↔ " << model.links[loop.second].name << "\n";
+    std::cout << "\ntree:\n";
+    printTree(model, 0, 1, std::cout);
+    std::cout << "\nunresolved meshes: " << (unresolved.empty() ? "none" : std::to_string(unresolved.size())) << "\n";
+    for (const auto& line : unresolved)
+        std::cout << "  " << line << "\n";
+    return 0;
+}
+
+} // namespace marionette::cli

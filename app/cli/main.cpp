@@ -1,0 +1,67 @@
+// marionette-cli: the command-line face of Marionette's engine.
+
+#include "commands.hpp"
+
+#include <cstring>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Command {
+    const char* name;
+    const char* summary;
+    std::function<int(const marionette::cli::Arguments&)> run;
+};
+
+const std::vector<Command>& commands()
+{
+    using namespace marionette::cli;
+    static const std::vector<Command> table = {
+        {"info", "print a robot's links, joints, limits, mass and centre of mass", runInfo},
+#ifdef MARIONETTE_HAVE_RENDER
+        {"render", "render a robot at a pose into PNG files, headless", runRender},
+#endif
+    };
+    return table;
+}
+
+void printUsage(std::ostream& out)
+{
+    out << "usage: marionette-cli COMMAND [ARGS...]\n"
+           "       marionette-cli COMMAND --help\n"
+           "       marionette-cli --version\n\ncommands:\n";
+    for (const Command& command : commands()) {
+        std::string name = command.name;
+        name.resize(10, ' ');
+        out << "  " << name << command.summary << "\n";
+    }
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    if (argc < 2) {
+        printUsage(std::cerr);
+        return 2;
+    }
+    const std::string name = argv[1];
+    if (name == "--help" || name == "-h" || name == "help") {
+        printUsage(std::cout);
+        return 0;
+    }
+    if (name == "--version") {
+        std::cout << "marionette-cli " << MARIONETTE_VERSION << "\n";
+        return 0;
+    }
+    for (const Command& command : commands()) {
+        if (name == command.name)
+            return command.run(marionette::cli::Arguments(argv + 2, argv + argc));
+    }
+    std::cerr << "marionette-cli: unknown command '" << name << "'\n";
+    printUsage(std::cerr);
+    return 2;
+}
