@@ -34,6 +34,8 @@ if(MARIONETTE_BUILD_UI AND EXISTS "${PROJECT_SOURCE_DIR}/ui/CMakeLists.txt")
   add_subdirectory(ui)
 endif()
 add_subdirectory(app)
+add_subdirectory(resources)
+add_subdirectory(packaging)
 
 if(MARIONETTE_BUILD_TESTS)
   enable_testing()

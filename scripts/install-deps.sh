@@ -14,7 +14,7 @@ packages=(
   # benchmarks and their peer (Orocos KDL)
   libbenchmark-dev liborocos-kdl-dev libkdl-parser-dev
   # headless runs and screenshots, packaging checks
-  xvfb xauth appstream dpkg-dev file
+  xvfb xauth appstream desktop-file-utils dpkg-dev file
 )
 
 missing=()

@@ -27,3 +27,22 @@ add_subdirectory(cli)
 if(MARIONETTE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# the Debian package builds, runs from its extracted tree and depends on existing packages
+find_program(DPKG_DEB dpkg-deb)
+if(DPKG_DEB)
+  add_test(NAME packaging_deb COMMAND bash "${PROJECT_SOURCE_DIR}/packaging/check-deb.sh" "${PROJECT_BINARY_DIR}")
+  set_tests_properties(packaging_deb PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
+
+# the desktop integration files are valid
+find_program(APPSTREAMCLI appstreamcli)
+if(APPSTREAMCLI)
+  add_test(NAME appstream_metadata COMMAND ${APPSTREAMCLI} validate --no-net --pedantic
+           "${PROJECT_SOURCE_DIR}/resources/desktop/io.github.marionette.metainfo.xml")
+endif()
+find_program(DESKTOP_FILE_VALIDATE desktop-file-validate)
+if(DESKTOP_FILE_VALIDATE)
+  add_test(NAME desktop_file COMMAND ${DESKTOP_FILE_VALIDATE}
+           "${PROJECT_SOURCE_DIR}/resources/desktop/io.github.marionette.desktop")
+endif()
