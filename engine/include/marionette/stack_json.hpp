@@ -1,0 +1,33 @@
+#pragma once
+// The task stack as JSON (documented in docs/stack-format.md): tasks refer to links and joints
+// by name and to each other by stable id, so a stack survives a URDF whose indices changed.
+// The `marionette-cli solve` stack file and the project file (its "stack" member) share it.
+
+#include "marionette/model.hpp"
+#include "marionette/result.hpp"
+#include "marionette/solver.hpp"
+#include "marionette/tasks.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+namespace marionette {
+
+struct StackDocument {
+    TaskStack stack;
+    SolverOptions options; // locked joints, joint weights, soft limits, tolerance, budgets
+};
+
+// Writes {"tasks": [...], "solver": {...}} with names, never indices.
+nlohmann::json stackToJson(const Model& model, const StackDocument& document);
+
+// Reads what stackToJson writes. Errors name `file`, the JSON path below `jsonPath`
+// (e.g. "stack.tasks[3].target.position") and the reason; nothing is returned half-read.
+Result<StackDocument> stackFromJson(const Model& model, const nlohmann::json& json, const std::string& file,
+                                    const std::string& jsonPath = "");
+
+// Reads a stack file (UTF-8 JSON, what stackToJson writes); errors name the file as above, and the
+// byte offset for text that is not JSON.
+Result<StackDocument> readStackFile(const Model& model, const std::string& path);
+
+} // namespace marionette

@@ -1,0 +1,102 @@
+#pragma once
+// Tasks and the stack of tasks (thesis ch. 4–6). A task says what it wants (its error) and how
+// the configuration moves it (its Jacobian); priorities, weights and the solve strategy belong
+// to the stack and the solver.
+//
+// Frames and units: every target is expressed in the task's base link frame; positions in
+// metres, orientations as unit quaternions, joint values in rad or m.
+
+#include "marionette/kinematics.hpp"
+#include "marionette/model.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <string>
+#include <vector>
+
+namespace marionette {
+
+enum class TaskKind {
+    Position,      // a point on a link
+    Orientation,   // a link's full orientation
+    AxisAlignment, // one axis of a link aligned with a direction (the thesis's "dimension")
+    Pose,          // position and orientation
+    CenterOfMass,  // the whole robot's centre of mass (usually x/y over a support foot)
+    JointValue,    // one joint toward a value
+    Posture,       // every joint toward a rest pose (the thesis's default value task)
+    LoopClosure,   // two links kept together (chapter 6); always at the highest priority
+};
+
+std::string_view toString(TaskKind kind);
+
+// The controlled axes: the thesis's task-space matrix M (section 4.2) as the selected axes of a
+// frame. `frame`'s columns are the frame's unit axes expressed in the base link's frame; M is
+// made of the rows of frameᵀ whose `axes` flag is set.
+struct AxisSelection {
+    Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
+    std::array<bool, 3> axes{true, true, true};
+
+    static AxisSelection all(const Eigen::Matrix3d& frame = Eigen::Matrix3d::Identity());
+    // only the component along one axis (the error along the others is ignored)
+    static AxisSelection axis(int index, const Eigen::Matrix3d& frame = Eigen::Matrix3d::Identity());
+    // stay on the line through the target along one axis: the two other axes are controlled
+    static AxisSelection line(int along, const Eigen::Matrix3d& frame = Eigen::Matrix3d::Identity());
+    // stay on the plane through the target with this normal: only the normal is controlled
+    static AxisSelection plane(int normal, const Eigen::Matrix3d& frame = Eigen::Matrix3d::Identity());
+    int count() const { return int(axes[0]) + int(axes[1]) + int(axes[2]); }
+};
+
+struct Task {
+    std::string id;   // stable and unique within a stack; what projects and keyframes refer to
+    std::string name; // for people
+    TaskKind kind = TaskKind::Position;
+    bool enabled = true;
+    int level = 1;     // priority level: smaller is more important; loop closures always come first
+    double weight = 1.0; // weight among the tasks of one level (the thesis's C)
+
+    int base = 0;  // link the task is seen from; its target is expressed in this link's frame
+    int link = -1; // effector link (Position, Orientation, AxisAlignment, Pose, LoopClosure's first)
+    Eigen::Vector3d pointInLink = Eigen::Vector3d::Zero(); // m, link frame (Position, Pose)
+    Eigen::Vector3d axisInLink = Eigen::Vector3d::UnitZ();  // unit, link frame (AxisAlignment)
+
+    AxisSelection linearAxes;  // Position, Pose, CenterOfMass, LoopClosure
+    AxisSelection angularAxes; // Orientation, AxisAlignment (frame only), Pose, LoopClosure
+
+    // targets, in the base link's frame
+    Eigen::Vector3d targetPosition = Eigen::Vector3d::Zero();                  // m
+    Eigen::Quaterniond targetOrientation = Eigen::Quaterniond::Identity();     // unit
+    Eigen::Vector3d targetDirection = Eigen::Vector3d::UnitZ();                // unit
+    int dof = -1;               // JointValue: the degree of freedom
+    double targetValue = 0.0;   // JointValue: rad or m
+    Eigen::VectorXd restPose;   // Posture: one value per degree of freedom (rad or m)
+
+    // LoopClosure: `otherLink` as seen from `link` when the loop is closed
+    int otherLink = -1;
+    Eigen::Isometry3d closureOffset = Eigen::Isometry3d::Identity();
+    bool closePosition = true;
+    bool closeOrientation = true;
+
+    // Rows this task adds to its level's stacked Jacobian (AxisAlignment: 2, the misalignment's
+    // rotation vector in the plane perpendicular to the target direction).
+    int dimension(const Model& model) const;
+};
+
+// Error e (dimension rows, "target minus current", already multiplied by M) and Jacobian J
+// (dimension × dofCount, multiplied by M) of a task for the kinematics in `data`.
+// Call forwardKinematics first.
+void taskError(const Model& model, const KinematicsData& data, const Task& task, Eigen::Ref<Eigen::VectorXd> error);
+void taskJacobian(const Model& model, const KinematicsData& data, const Task& task, Eigen::Ref<Eigen::MatrixXd> jacobian);
+
+struct TaskStack {
+    std::vector<Task> tasks;
+
+    Task* find(const std::string& id);
+    const Task* find(const std::string& id) const;
+};
+
+// Loop-closure tasks for every closing_<name>_1 / closing_<name>_2 pair of the model, with the
+// offset they have at configuration q (usually the frames coincide: identity).
+std::vector<Task> loopClosureTasks(const Model& model, const Eigen::VectorXd& q);
+
+} // namespace marionette

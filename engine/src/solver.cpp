@@ -1,0 +1,594 @@
+// The whole-body solver. Every decomposition lives in this translation unit.
+//
+// One iteration (listing 5.2 with the extensions of chapters 5–7):
+//   for each level, loop closures first:
+//     recompute the Jacobians of this level and of all levels above at the current q;
+//     N = I − Ĵᵀ(ĴĴᵀ + εI)⁻¹Ĵ from the stacked Jacobian Ĵ of all levels above (eq. 5.10);
+//     Δq = N³ (J N)† e (eq. 5.6, 5.7, 5.9), (J N)† through the SVD of J N (eq. 3.24) with
+//       Levenberg–Marquardt damping per singular direction, λᵢ = ½ (uᵢᵀe)² + λ₀ (Sugihara 2011,
+//       applied direction by direction): a step never exceeds 1/√2 along any direction and an
+//       unreachable component damps itself without slowing the reachable ones;
+//     joints that would leave their limits are moved onto the limit and locked for the rest of
+//       the level; the level is re-solved with the free joints, which also take over the error
+//       the clamped joints leave behind, in this level and in the levels above (listing 7.2);
+//     step-size control: the step (halved when needed) is accepted only if this level's residual
+//       falls by a fraction of what its linear model promises (Armijo) and no level above grows
+//       by more than 1e-10 over its value after its own step (lexicographic acceptance); when the
+//       second-order drift of a large step breaks the levels above, a stacked Gauss–Newton step
+//       of those levels is applied at the trial point first (restoration);
+//     a level converging linearly (a non-zero residual on a curved nullspace) is first offered
+//       the extrapolated step α = 1 / (1 − ρ), ρ the signed ratio of its last two steps.
+// Stops when every task is within tolerance, when no level's extrapolated distance to its optimum
+// exceeds half the tolerance (closest reachable, or limited by joint limits when joints were
+// clamped), or at the iteration or time budget.
+
+#include "marionette/solver.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+namespace marionette {
+
+std::string_view toString(SolveStatus status)
+{
+    switch (status) {
+    case SolveStatus::Converged: return "converged";
+    case SolveStatus::ClosestReachable: return "closest_reachable";
+    case SolveStatus::LimitedByJointLimits: return "limited_by_joint_limits";
+    case SolveStatus::BudgetExhausted: return "budget_exhausted";
+    }
+    return "unknown";
+}
+
+namespace {
+
+constexpr double kBaseDamping = 1e-10;      // λ₀ of the level pseudoinverses (units of σ²)
+constexpr double kNullspaceDamping = 1e-10; // ε of the nullspace projectors (eq. 5.10)
+constexpr double kPrioritySlack = 1e-10;    // growth a lower level may cause in a level above
+constexpr int kHalvings = 10;               // step-size control: α down to 2⁻¹⁰
+constexpr int kRestorationSweeps = 2;
+constexpr double kNoiseFloor = 1e-12;       // a residual this small is rounding: no step is tried
+
+
+Error taskError(const Task& task, const std::string& reason)
+{
+    return Error{"", "task '" + task.id + "'", reason};
+}
+
+bool validLink(const Model& model, int link) { return link >= 0 && link < model.linkCount(); }
+
+// rejects what must never reach the solver: NaN/inf, unknown links and joints, bad sizes
+std::optional<Error> validate(const Model& model, const Task& task)
+{
+    const int n = model.dofCount();
+    if (!std::isfinite(task.weight) || task.weight <= 0.0)
+        return taskError(task, "weight must be finite and positive");
+    if (task.kind != TaskKind::LoopClosure && task.level < 1)
+        return taskError(task, "level must be 1 or more (loop closures come before level 1)");
+    auto needLink = [&](int link, const char* what) -> std::optional<Error> {
+        if (!validLink(model, link))
+            return taskError(task, std::string("unknown ") + what + " link index " + std::to_string(link));
+        return std::nullopt;
+    };
+    if (auto error = needLink(task.base, "base"))
+        return error;
+    auto selectionOk = [](const AxisSelection& s) { return s.frame.allFinite(); };
+    if (!selectionOk(task.linearAxes) || !selectionOk(task.angularAxes))
+        return taskError(task, "axis selection frame is not finite");
+    switch (task.kind) {
+    case TaskKind::Position:
+    case TaskKind::Pose:
+    case TaskKind::Orientation:
+    case TaskKind::AxisAlignment:
+        if (auto error = needLink(task.link, "effector"))
+            return error;
+        if (!task.pointInLink.allFinite())
+            return taskError(task, "point on the link is not finite");
+        if (!task.targetPosition.allFinite())
+            return taskError(task, "target position is not finite");
+        if (!task.targetOrientation.coeffs().allFinite() || task.targetOrientation.norm() < 1e-9)
+            return taskError(task, "target orientation is not a finite non-zero quaternion");
+        if (task.kind == TaskKind::AxisAlignment) {
+            if (!task.axisInLink.allFinite() || task.axisInLink.norm() < 1e-9)
+                return taskError(task, "link axis is not a finite non-zero vector");
+            if (!task.targetDirection.allFinite() || task.targetDirection.norm() < 1e-9)
+                return taskError(task, "target direction is not a finite non-zero vector");
+        }
+        break;
+    case TaskKind::CenterOfMass:
+        if (!task.targetPosition.allFinite())
+            return taskError(task, "target position is not finite");
+        if (model.totalMass <= 0.0)
+            return taskError(task, "the robot has no mass");
+        break;
+    case TaskKind::JointValue:
+        if (task.dof < 0 || task.dof >= n)
+            return taskError(task, "unknown degree of freedom " + std::to_string(task.dof));
+        if (!std::isfinite(task.targetValue))
+            return taskError(task, "target value is not finite");
+        break;
+    case TaskKind::Posture:
+        if (task.restPose.size() != n)
+            return taskError(task, "rest pose has " + std::to_string(task.restPose.size()) + " values, the robot " + std::to_string(n) + " degrees of freedom");
+        if (!task.restPose.allFinite())
+            return taskError(task, "rest pose is not finite");
+        break;
+    case TaskKind::LoopClosure:
+        if (auto error = needLink(task.link, "first"))
+            return error;
+        if (auto error = needLink(task.otherLink, "second"))
+            return error;
+        if (!task.closureOffset.matrix().allFinite())
+            return taskError(task, "closure offset is not finite");
+        break;
+    }
+    return std::nullopt;
+}
+
+} // namespace
+
+struct Solver::Workspace {
+    explicit Workspace(const Model& model) : kin(model), n(model.dofCount())
+    {
+        autoLoops = loopClosureTasks(model, Eigen::VectorXd::Zero(n));
+        for (auto* v : {&q, &qTrial, &dq, &dqRestore, &d, &x, &xh, &v, &scaleBase, &scaleCur, &lower, &upper})
+            v->resize(n);
+    }
+
+    struct Item {
+        const Task* task = nullptr;
+        int key = 0;       // 0 for loop closures, else the task's level
+        int order = 0;     // index in the report (auto loops first, then stack order)
+        int group = 0;
+        int row = 0;
+        int dim = 0;
+        double sqrtWeight = 1.0;
+        double residual = 0.0;
+    };
+    struct Group {
+        int key = 0;
+        int row0 = 0; // rows of all levels above
+        int rows = 0;
+        double residual = 0.0; // ‖weighted error‖ of the level
+        double ref = 0.0;      // residual after the level's own step in this iteration
+        int rank = 0;
+        double trace = 0.0;
+        double lastPredicted = 0.0; // task-space motion the previous iteration's full step promised
+        double predicted = 0.0; // task-space motion the last computed step promises
+        Eigen::VectorXd lastStep; // the level's step in the previous iteration
+        bool analysed = false;
+        Eigen::MatrixXd gram, jkct, gbt, a, h;
+        Eigen::LLT<Eigen::MatrixXd> llt;
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
+        Eigen::VectorXd eprime, y, z, u, comp, compSolved, tmp;
+
+        void allocate(int m, int r, int n)
+        {
+            gram.resize(m, m);
+            llt = Eigen::LLT<Eigen::MatrixXd>(m);
+            jkct.resize(r, m);
+            gbt.resize(m, r);
+            a.resize(r, n);
+            h.resize(r, r);
+            eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(r);
+            for (auto* vec : {&eprime, &y, &z, &u})
+                vec->resize(r);
+            for (auto* vec : {&comp, &compSolved, &tmp})
+                vec->resize(m);
+            lastStep = Eigen::VectorXd::Zero(n);
+        }
+    };
+
+    KinematicsData kin;
+    int n;
+    std::vector<Task> autoLoops;
+    std::vector<Item> items;
+    std::vector<Group> groups;
+    std::vector<int> shape, shapeScratch; // (key, dim) per item: re-allocate only when it changes
+    int totalRows = 0;
+    int jacobiansValid = -1; // levels whose Jacobians are computed at the current kinematics
+    Eigen::MatrixXd jraw, js;
+    Eigen::VectorXd e;
+    Eigen::VectorXd q, qTrial, dq, dqRestore, d, x, xh, v, scaleBase, scaleCur, lower, upper;
+
+    void evaluate(const Model& model, const Eigen::VectorXd& config, int lastGroup);
+    void jacobians(const Model& model, int lastGroup);
+    bool levelStep(int k, const Eigen::VectorXd& config, Eigen::VectorXd& step);
+    bool higherLevelsWorse(int k) const;
+    void restore(const Model& model, int k, int lastGroup);
+    void clampInto(Eigen::VectorXd& config) const { config = config.cwiseMax(lower).cwiseMin(upper); }
+};
+
+// forward kinematics at `config`, then the errors and residuals of the levels 0..lastGroup
+void Solver::Workspace::evaluate(const Model& model, const Eigen::VectorXd& config, int lastGroup)
+{
+    forwardKinematics(model, kin, config);
+    jacobiansValid = -1;
+    for (Item& item : items) {
+        if (item.group > lastGroup)
+            break;
+        auto segment = e.segment(item.row, item.dim);
+        taskError(model, kin, *item.task, segment);
+        item.residual = segment.norm();
+        segment *= item.sqrtWeight;
+    }
+    for (int g = 0; g <= lastGroup; ++g)
+        groups[g].residual = e.segment(groups[g].row0, groups[g].rows).norm();
+}
+
+// listing 5.2: the Jacobians of the levels 0..lastGroup at the current kinematics
+void Solver::Workspace::jacobians(const Model& model, int lastGroup)
+{
+    for (const Item& item : items) {
+        if (item.group > lastGroup)
+            break;
+        if (item.group <= jacobiansValid)
+            continue; // already computed at this configuration
+        auto block = jraw.middleRows(item.row, item.dim);
+        taskJacobian(model, kin, *item.task, block);
+        block *= item.sqrtWeight;
+    }
+    jacobiansValid = std::max(jacobiansValid, lastGroup);
+}
+
+bool Solver::Workspace::higherLevelsWorse(int k) const
+{
+    for (int j = 0; j < k; ++j)
+        if (groups[j].residual > groups[j].ref + kPrioritySlack)
+            return true;
+    return false;
+}
+
+// Restoration after a trial step of level k: Gauss–Newton steps of all levels above stacked,
+// (Ĵᵀ(ĴĴᵀ + λI)⁻¹ ê with λ = ½‖ê‖² + ε), joints at their limits held, until none is worse
+// than after its own step. Second-order drift is small, so one or two steps suffice.
+void Solver::Workspace::restore(const Model& model, int k, int lastGroup)
+{
+    Group& g = groups[k];
+    const int m = g.row0;
+    for (int sweep = 0; sweep < kRestorationSweeps && higherLevelsWorse(k); ++sweep) {
+        jacobians(model, k - 1);
+        for (int i = 0; i < n; ++i)
+            scaleCur[i] = qTrial[i] <= lower[i] || qTrial[i] >= upper[i] ? 0.0 : scaleBase[i];
+        js.topRows(m).noalias() = jraw.topRows(m) * scaleCur.asDiagonal();
+        const auto c = js.topRows(m);
+        g.gram.noalias() = c * c.transpose();
+        const auto errors = e.head(m);
+        g.gram.diagonal().array() += 0.5 * errors.squaredNorm() + kNullspaceDamping;
+        g.llt.compute(g.gram);
+        g.compSolved = g.llt.solve(errors);
+        x.noalias() = c.transpose() * g.compSolved;
+        qTrial += scaleCur.cwiseProduct(x);
+        clampInto(qTrial);
+        evaluate(model, qTrial, lastGroup);
+    }
+}
+
+// The step of level k at `config` (errors and Jacobians of the levels 0..k evaluated there), in
+// the nullspace of the levels above, inside the joint limits. Returns whether joints were clamped.
+bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::VectorXd& step)
+{
+    Group& g = groups[k];
+    const int m = g.row0;
+    const int r = g.rows;
+    scaleCur = scaleBase;
+    d.setZero();
+    bool clamped = false;
+    for (int pass = 0; pass <= n; ++pass) {
+        // the thesis's W (eq. 3.5) as a change of variables Δq = W^-½ x; locked columns are zero
+        js.topRows(m + r).noalias() = jraw.topRows(m + r) * scaleCur.asDiagonal();
+        const auto c = js.topRows(m);
+        const auto jk = js.middleRows(m, r);
+        g.eprime = e.segment(m, r);
+        if (clamped)
+            g.eprime.noalias() -= jraw.middleRows(m, r) * d; // the clamped joints' share of this level
+        xh.setZero();
+        if (m > 0) {
+            // eq. 5.10: the damped nullspace of the stacked Jacobian of all levels above
+            g.gram.noalias() = c * c.transpose();
+            g.gram.diagonal().array() += kNullspaceDamping;
+            g.llt.compute(g.gram);
+            // J N = J − (J Ĵᵀ)(ĴĴᵀ + εI)⁻¹ Ĵ
+            g.jkct.noalias() = jk * c.transpose();
+            g.gbt = g.llt.solve(g.jkct.transpose());
+            g.a = jk;
+            g.a.noalias() -= g.gbt.transpose() * c;
+            if (clamped) {
+                // the free joints undo what the clamped joints' motion does to the levels above
+                g.comp.noalias() = jraw.topRows(m) * d;
+                g.comp = -g.comp;
+                g.compSolved = g.llt.solve(g.comp);
+                xh.noalias() = c.transpose() * g.compSolved;
+                g.eprime.noalias() -= jk * xh;
+            }
+        } else {
+            g.a = jk;
+        }
+        // eq. 3.24: (J N)† = V Σ† Uᵀ with the SVD read from (J N)(J N)ᵀ = U Σ² Uᵀ
+        g.h.noalias() = g.a * g.a.transpose();
+        g.eig.compute(g.h);
+        const auto& u = g.eig.eigenvectors();
+        const auto& s2 = g.eig.eigenvalues();
+        g.y.noalias() = u.transpose() * g.eprime;
+        g.trace = 0.0;
+        g.rank = 0;
+        g.predicted = 0.0;
+        for (int i = 0; i < r; ++i) {
+            const double sigma2 = std::max(s2[i], 0.0);
+            // Levenberg–Marquardt damping per singular direction (Sugihara 2011)
+            const double lambda = 0.5 * g.y[i] * g.y[i] + kBaseDamping;
+            g.z[i] = g.y[i] / (sigma2 + lambda);
+            g.trace += sigma2 / (sigma2 + lambda); // section 3.4: trace of the damped range projector
+            g.rank += sigma2 > kBaseDamping ? 1 : 0;
+            g.predicted += sigma2 * g.z[i] * sigma2 * g.z[i];
+        }
+        g.predicted = std::sqrt(g.predicted); // ‖J N Δx‖: the task-space motion this step promises
+        g.u.noalias() = u * g.z;
+        v.noalias() = g.a.transpose() * g.u;
+        if (m > 0) {
+            // eq. 5.9: N³ keeps (J N)† bounded as N → 0
+            for (int power = 0; power < 3; ++power) {
+                g.tmp.noalias() = c * v;
+                g.compSolved = g.llt.solve(g.tmp);
+                v.noalias() -= c.transpose() * g.compSolved;
+            }
+        }
+        x = xh + v;
+        step = d + scaleCur.cwiseProduct(x);
+        g.analysed = true;
+
+        // listing 7.2: joints leaving their limits go onto the limit and stay there for this level
+        bool violated = false;
+        for (int i = 0; i < n; ++i) {
+            if (scaleCur[i] == 0.0)
+                continue;
+            const double target = config[i] + step[i];
+            if (target > upper[i] || target < lower[i]) {
+                d[i] = std::clamp(target, lower[i], upper[i]) - config[i];
+                scaleCur[i] = 0.0;
+                violated = true;
+            }
+        }
+        if (!violated)
+            return clamped;
+        clamped = true;
+    }
+    return clamped;
+}
+
+Solver::Solver(std::shared_ptr<const Model> model) : m_model(std::move(model)), m_workspace(std::make_unique<Workspace>(*m_model)) {}
+Solver::~Solver() = default;
+Solver::Solver(Solver&&) noexcept = default;
+Solver& Solver::operator=(Solver&&) noexcept = default;
+
+const Model& Solver::model() const { return *m_model; }
+
+Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options)
+{
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    const Model& model = *m_model;
+    Workspace& w = *m_workspace;
+    const int n = model.dofCount();
+
+    // validate at the boundary: nothing non-finite ever reaches the iterations
+    if (seed.size() != n)
+        return Error{"", "seed", "has " + std::to_string(seed.size()) + " values, the robot " + std::to_string(n) + " degrees of freedom"};
+    if (!seed.allFinite())
+        return Error{"", "seed", "is not finite"};
+    auto sizeOk = [n](Eigen::Index size) { return size == 0 || size == n; };
+    if (!sizeOk(options.lowerLimits.size()) || !sizeOk(options.upperLimits.size()) || !sizeOk(options.jointWeights.size()) ||
+        !(options.locked.empty() || int(options.locked.size()) == n))
+        return Error{"", "options", "limits, weights and locks need one value per degree of freedom"};
+    if (!(options.tolerance > 0.0) || options.maxIterations < 0 || std::isnan(options.timeBudgetMs))
+        return Error{"", "options", "tolerance must be positive and budgets non-negative"};
+    if ((options.lowerLimits.size() && options.lowerLimits.array().isNaN().any()) || (options.upperLimits.size() && options.upperLimits.array().isNaN().any()))
+        return Error{"", "options", "joint limits are NaN"};
+    if (options.jointWeights.size() && !((options.jointWeights.array() > 0.0).all() && options.jointWeights.allFinite()))
+        return Error{"", "options", "joint weights must be finite and positive"};
+    for (const Task& task : stack.tasks)
+        if (task.enabled)
+            if (auto error = validate(model, task))
+                return *error;
+
+    // limits: the URDF's, narrowed by the options
+    w.lower = model.lowerLimits();
+    w.upper = model.upperLimits();
+    if (options.lowerLimits.size())
+        w.lower = w.lower.cwiseMax(options.lowerLimits);
+    if (options.upperLimits.size())
+        w.upper = w.upper.cwiseMin(options.upperLimits);
+    for (int i = 0; i < n; ++i)
+        if (w.lower[i] > w.upper[i])
+            return Error{"", "options", "joint '" + model.joints[model.dofJoints[i]].name + "' has an empty range"};
+    for (int i = 0; i < n; ++i) {
+        const bool locked = (!options.locked.empty() && options.locked[i]) || w.lower[i] == w.upper[i];
+        w.scaleBase[i] = locked ? 0.0 : (options.jointWeights.size() ? 1.0 / std::sqrt(options.jointWeights[i]) : 1.0);
+    }
+
+    // the active tasks, grouped by priority: loop closures first, then the levels in order
+    w.items.clear();
+    int order = 0;
+    auto hasLoop = [&](const Task& loop) {
+        for (const Task& task : stack.tasks)
+            if (task.enabled && task.kind == TaskKind::LoopClosure &&
+                ((task.link == loop.link && task.otherLink == loop.otherLink) || (task.link == loop.otherLink && task.otherLink == loop.link)))
+                return true;
+        return false;
+    };
+    if (options.closeLoops)
+        for (const Task& loop : w.autoLoops)
+            if (!hasLoop(loop))
+                w.items.push_back({&loop, 0, order++, 0, 0, loop.dimension(model), 1.0, 0.0});
+    for (const Task& task : stack.tasks) {
+        if (!task.enabled)
+            continue;
+        const int key = task.kind == TaskKind::LoopClosure ? 0 : task.level;
+        w.items.push_back({&task, key, order++, 0, 0, task.dimension(model), std::sqrt(task.weight), 0.0});
+    }
+    std::sort(w.items.begin(), w.items.end(), [](const auto& a, const auto& b) { return a.key != b.key ? a.key < b.key : a.order < b.order; });
+    // shape: reallocate the workspace only when the levels' sizes change
+    w.shapeScratch.clear();
+    for (const auto& item : w.items) {
+        w.shapeScratch.push_back(item.key);
+        w.shapeScratch.push_back(item.dim);
+    }
+    const bool reshape = w.shapeScratch != w.shape;
+    if (reshape) {
+        w.shape = w.shapeScratch;
+        w.groups.clear();
+    }
+    int row = 0;
+    int groupCount = 0;
+    for (auto& item : w.items) {
+        if (item.dim == 0) {
+            item.group = groupCount > 0 ? groupCount - 1 : 0;
+            item.row = row;
+            continue;
+        }
+        if (groupCount == 0 || (reshape ? w.groups.back().key : w.groups[groupCount - 1].key) != item.key) {
+            if (reshape) {
+                w.groups.emplace_back();
+                w.groups.back().key = item.key;
+                w.groups.back().row0 = row;
+            }
+            ++groupCount;
+        }
+        item.group = groupCount - 1;
+        item.row = row;
+        row += item.dim;
+        if (reshape)
+            w.groups.back().rows += item.dim;
+    }
+    w.totalRows = row;
+    if (reshape) {
+        for (auto& group : w.groups)
+            group.allocate(group.row0, group.rows, n);
+        w.jraw.resize(row, n);
+        w.js.resize(row, n);
+        w.e.resize(row);
+    }
+    const int lastGroup = groupCount - 1;
+    for (auto& group : w.groups) {
+        group.analysed = false;
+        group.lastPredicted = 0.0;
+    }
+
+    // warm start from the seed, brought inside the limits
+    w.q = seed;
+    w.clampInto(w.q);
+
+    SolveResult result;
+    result.status = SolveStatus::Converged;
+    auto allConverged = [&] {
+        for (const auto& item : w.items)
+            if (item.residual > options.tolerance)
+                return false;
+        return true;
+    };
+    if (lastGroup >= 0)
+        w.evaluate(model, w.q, lastGroup);
+    else
+        forwardKinematics(model, w.kin, w.q);
+
+    int iterations = 0;
+    while (lastGroup >= 0) {
+        if (allConverged()) {
+            result.status = SolveStatus::Converged;
+            break;
+        }
+        const double elapsed = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+        if (iterations >= options.maxIterations || elapsed >= options.timeBudgetMs) {
+            result.status = SolveStatus::BudgetExhausted;
+            break;
+        }
+        ++iterations;
+        bool limitsActive = false;
+        bool improving = false;
+        for (int k = 0; k <= lastGroup; ++k) {
+            Workspace::Group& group = w.groups[k];
+            w.jacobians(model, k);
+            const double before = group.residual;
+            if (before <= kNoiseFloor) {
+                // nothing to do for this level: it only constrains the levels below
+                group.ref = group.residual;
+                group.lastPredicted = 0.0;
+                continue;
+            }
+            limitsActive |= w.levelStep(k, w.q, w.dq);
+            const double predicted = group.predicted;
+            // a level converging linearly at rate ρ (non-zero residual, curved nullspace) is offered
+            // the geometric series' sum first: α = 1 / (1 − ρ)
+            // (signed: ρ < 0 when the steps alternate, and then α < 1)
+            const double lastSquared = group.lastStep.squaredNorm();
+            const double rate = group.lastPredicted > 0.0 && lastSquared > 0.0 ? w.dq.dot(group.lastStep) / lastSquared : 0.0;
+            const double boost = (rate > 0.05 && rate < 0.95) || rate < -0.05 ? std::min(1.0 / (1.0 - rate), 8.0) : 1.0;
+            // Armijo: a trial must realise a fraction of the decrease its linear model predicts
+            group.u.noalias() = w.jraw.middleRows(group.row0, group.rows) * w.dq;
+            const double modelSlope = w.e.segment(group.row0, group.rows).dot(group.u);
+            const double modelCurvature = group.u.squaredNorm();
+            bool accepted = false;
+            double alpha = boost;
+            const bool worthStep = w.dq.lpNorm<Eigen::Infinity>() > 1e-15;
+            if (worthStep) {
+                for (int trial = 0; trial <= kHalvings + 1 && !accepted; ++trial) {
+                    w.qTrial = w.q + alpha * w.dq;
+                    w.clampInto(w.qTrial);
+                    w.evaluate(model, w.qTrial, lastGroup);
+                    // restoration: large steps drift off the levels above at second order
+                    if (k > 0)
+                        w.restore(model, k, lastGroup);
+                    // lexicographic acceptance: this level no worse, the levels above untouched
+                    const double promised = 2.0 * alpha * modelSlope - alpha * alpha * modelCurvature;
+                    const double realised = (before - group.residual) * (before + group.residual);
+                    accepted = !w.higherLevelsWorse(k) && group.residual <= before && (promised <= 0.0 || realised >= 1e-4 * promised);
+                    if (!accepted)
+                        alpha = alpha > 1.0 ? 1.0 : 0.5 * alpha;
+                }
+            }
+            if (accepted)
+                w.q = w.qTrial;
+            else if (worthStep)
+                w.evaluate(model, w.q, lastGroup);
+            group.ref = group.residual;
+            // stall test: the distance left to this level's optimum, extrapolated geometrically
+            const double left = predicted / (1.0 - std::clamp(std::abs(rate), 0.0, 0.99));
+            if (accepted && left > 0.5 * options.tolerance)
+                improving = true;
+            group.lastPredicted = accepted && alpha >= 1.0 ? predicted : 0.0;
+            group.lastStep = w.dq;
+        }
+        // stall: no level has a meaningful distance left to its optimum
+        if (!improving && !allConverged()) {
+            result.status = limitsActive ? SolveStatus::LimitedByJointLimits : SolveStatus::ClosestReachable;
+            break;
+        }
+    }
+
+    // per-level analysis at the final configuration when no iteration ran
+    for (int k = 0; k <= lastGroup; ++k) {
+        if (!w.groups[k].analysed) {
+            w.jacobians(model, k);
+            w.levelStep(k, w.q, w.dq);
+        }
+    }
+
+    result.q = w.q;
+    result.iterations = iterations;
+    result.tasks.resize(w.items.size());
+    for (const auto& item : w.items)
+        result.tasks[item.order] = TaskReport{item.task->id, item.key, item.residual};
+    for (int k = 0; k <= lastGroup; ++k) {
+        const auto& group = w.groups[k];
+        result.levels.push_back(LevelReport{group.key, group.rows, group.rank, group.rows - group.trace});
+    }
+    result.timeMs = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    return result;
+}
+
+} // namespace marionette

@@ -1,0 +1,605 @@
+// The whole-body solver: the thesis's figures on the bundled planar robots, the humanoid
+// property test, joint limits, errors, warm starts and the allocation-free iterations.
+
+#include "allocationcounter.hpp"
+#include "testsupport.hpp"
+
+#include <marionette/solver.hpp>
+#include <marionette/urdf.hpp>
+
+#include <Eigen/QR>
+#include <QtTest>
+#include <random>
+
+using namespace marionette;
+
+namespace {
+
+std::shared_ptr<const Model> load(const char* robot)
+{
+    auto loaded = loadUrdfFile(test::robotPath(robot));
+    if (!loaded)
+        qFatal("%s", loaded.error().message().c_str());
+    return loaded->model;
+}
+
+Task positionTask(const std::string& id, int level, int link, const Eigen::Vector3d& target, const AxisSelection& axes = AxisSelection::all())
+{
+    Task task;
+    task.id = id;
+    task.kind = TaskKind::Position;
+    task.level = level;
+    task.link = link;
+    task.targetPosition = target;
+    task.linearAxes = axes;
+    return task;
+}
+
+Eigen::Vector3d linkPosition(const Model& model, const Eigen::VectorXd& q, int link, int base = 0)
+{
+    KinematicsData data(model);
+    forwardKinematics(model, data, q);
+    return data.linkInRoot[base].inverse() * data.linkInRoot[link].translation();
+}
+
+// √(Σ w‖e‖²) of the enabled tasks of one level, computed here from taskError alone
+double levelResidual(const Model& model, const TaskStack& stack, const Eigen::VectorXd& q, int level)
+{
+    KinematicsData data(model);
+    forwardKinematics(model, data, q);
+    double sum = 0.0;
+    for (const Task& task : stack.tasks) {
+        if (!task.enabled || task.level != level)
+            continue;
+        Eigen::VectorXd error(task.dimension(model));
+        taskError(model, data, task, error);
+        sum += task.weight * error.squaredNorm();
+    }
+    return std::sqrt(sum);
+}
+
+TaskStack levelsUpTo(const TaskStack& stack, int level)
+{
+    TaskStack truncated;
+    for (const Task& task : stack.tasks)
+        if (task.level <= level)
+            truncated.tasks.push_back(task);
+    return truncated;
+}
+
+bool insideLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper)
+{
+    return (q.array() >= lower.array()).all() && (q.array() <= upper.array()).all();
+}
+
+// The humanoid's 4 levels of the issue: left sole as base with the right sole's pose pinned |
+// centre of mass x/y over the support | both hands' positions | rest pose.
+TaskStack humanoidStack(const Model& model, const Eigen::Vector3d& leftHand, const Eigen::Vector3d& rightHand, const Eigen::Vector2d& com)
+{
+    const int lSole = model.findLink("l_sole");
+    KinematicsData data(model);
+    forwardKinematics(model, data, Eigen::VectorXd::Zero(model.dofCount()));
+    TaskStack stack;
+    Task foot;
+    foot.id = "right_foot";
+    foot.kind = TaskKind::Pose;
+    foot.level = 1;
+    foot.base = lSole;
+    foot.link = model.findLink("r_sole");
+    const Eigen::Isometry3d pinned = data.linkInRoot[lSole].inverse() * data.linkInRoot[foot.link];
+    foot.targetPosition = pinned.translation();
+    foot.targetOrientation = Eigen::Quaterniond(pinned.linear());
+    stack.tasks.push_back(foot);
+    Task balance;
+    balance.id = "com";
+    balance.kind = TaskKind::CenterOfMass;
+    balance.level = 2;
+    balance.base = lSole;
+    balance.linearAxes = AxisSelection::line(2); // x and y
+    balance.targetPosition = Eigen::Vector3d(com.x(), com.y(), 0.0);
+    stack.tasks.push_back(balance);
+    Task left = positionTask("left_hand", 3, model.findLink("l_hand"), leftHand);
+    left.base = lSole;
+    stack.tasks.push_back(left);
+    Task right = positionTask("right_hand", 3, model.findLink("r_hand"), rightHand);
+    right.base = lSole;
+    stack.tasks.push_back(right);
+    Task rest;
+    rest.id = "rest";
+    rest.kind = TaskKind::Posture;
+    rest.level = 4;
+    rest.restPose = Eigen::VectorXd::Zero(model.dofCount());
+    rest.weight = 0.1;
+    stack.tasks.push_back(rest);
+    return stack;
+}
+
+// hands at a squat of depth a (hip_pitch −a, knee 2a, ankle_pitch −a), seen from the left sole
+std::pair<Eigen::Vector3d, Eigen::Vector3d> squatHands(const Model& model, double a)
+{
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dofCount());
+    for (const std::string side : {"l_", "r_"}) {
+        q[model.findDof(side + "hip_pitch")] = -a;
+        q[model.findDof(side + "knee")] = 2 * a;
+        q[model.findDof(side + "ankle_pitch")] = -a;
+    }
+    const int lSole = model.findLink("l_sole");
+    return {linkPosition(model, q, model.findLink("l_hand"), lSole), linkPosition(model, q, model.findLink("r_hand"), lSole)};
+}
+
+} // namespace
+
+class TestSolver : public QObject {
+    Q_OBJECT
+
+private slots:
+    void init() { test::failOnUnexpectedWarnings(); }
+    void figure42bConflictingTasksMeetHalfway();
+    void figure51OptimalNullspaceProjection_data();
+    void figure51OptimalNullspaceProjection();
+    void figure61RhomboidLoopHasOneDegreeOfFreedom_data();
+    void figure61RhomboidLoopHasOneDegreeOfFreedom();
+    void figure72JointLimitsClosestReachable();
+    void stretchedArmSettlesWithoutOscillation();
+    void humanoidCrouchAndWarmStart();
+    void humanoidPropertyRandomStacks();
+    void lockedJointsAndWeights();
+    void mimicJointsStayExact();
+    void rejectsNonFiniteInput_data();
+    void rejectsNonFiniteInput();
+    void singularConfigurationsStayFinite();
+    void budgetIsReported();
+    void iterationsAllocateNothing();
+};
+
+void TestSolver::figure42bConflictingTasksMeetHalfway()
+{
+    const auto model = load("planar3/planar3.urdf");
+    Solver solver(model);
+    const int finger = model->findLink("finger");
+    TaskStack stack;
+    stack.tasks = {positionTask("a", 1, finger, {1.0, 1.5, 0.0}), positionTask("b", 1, finger, {2.0, 0.5, 0.0})};
+    const auto result = solver.solve(stack, Eigen::Vector3d(0.3, 0.3, 0.3));
+    QVERIFY(result.ok());
+    const Eigen::Vector3d finger3 = linkPosition(*model, result->q, finger);
+    QVERIFY2((finger3 - Eigen::Vector3d(1.5, 1.0, 0.0)).norm() < 1e-6, qPrintable(QString("finger at %1 %2").arg(finger3.x()).arg(finger3.y())));
+    QVERIFY(result->status == SolveStatus::ClosestReachable); // neither target can be met
+    QCOMPARE(result->levels.size(), std::size_t(1));
+    QCOMPARE(result->levels[0].rows, 6);
+}
+
+void TestSolver::figure51OptimalNullspaceProjection_data()
+{
+    QTest::addColumn<double>("distance");
+    for (int i = 1; i <= 10; ++i)
+        QTest::addRow("%.1f m off the line", 0.25 * i) << 0.25 * i;
+}
+
+void TestSolver::figure51OptimalNullspaceProjection()
+{
+    QFETCH(double, distance);
+    const auto model = load("planar3/planar3.urdf");
+    Solver solver(model);
+    const int finger = model->findLink("finger");
+    const Eigen::Vector3d target(2.0, -distance, 0.0);
+    const Eigen::Vector3d projection(2.0, 0.0, 0.0);
+    TaskStack stack;
+    stack.tasks = {positionTask("line", 1, finger, {1.0, 0.0, 0.0}, AxisSelection::line(0)), positionTask("target", 2, finger, target)};
+    const Eigen::Vector3d seed(0.4, 0.6, 0.5);
+    const auto result = solver.solve(stack, seed);
+    QVERIFY(result.ok());
+    const double optimal = (linkPosition(*model, result->q, finger) - projection).norm();
+    QVERIFY2(optimal <= 1e-6, qPrintable(QString("finger %1 m from the projection").arg(optimal)));
+
+    // eq. 5.5, N J₂† e₂, iterated from the same seed: it settles off the projection
+    Eigen::VectorXd q = seed;
+    KinematicsData data(*model);
+    for (int iteration = 0; iteration < 500; ++iteration) {
+        forwardKinematics(*model, data, q);
+        Eigen::MatrixXd j1(2, 3), j2(3, 3);
+        Eigen::VectorXd e1(2), e2(3);
+        taskJacobian(*model, data, stack.tasks[0], j1);
+        taskError(*model, data, stack.tasks[0], e1);
+        taskJacobian(*model, data, stack.tasks[1], j2);
+        taskError(*model, data, stack.tasks[1], e2);
+        const Eigen::MatrixXd j1Pinv = j1.completeOrthogonalDecomposition().pseudoInverse();
+        const Eigen::MatrixXd nullspace = Eigen::Matrix3d::Identity() - j1Pinv * j1;
+        const Eigen::VectorXd step = j1Pinv * e1 + nullspace * j2.completeOrthogonalDecomposition().pseudoInverse() * e2;
+        q += 0.5 * step; // halved so that the naive scheme settles instead of oscillating
+    }
+    const double naive = (linkPosition(*model, q, finger) - projection).norm();
+    qInfo("target %.2f m off the line: optimal (J N)† %.1e m, eq. 5.5 %.1e m from the projection", distance, optimal, naive);
+    QVERIFY2(naive > optimal, "the non-optimal projection is worse");
+    if (distance >= 1.0)
+        QVERIFY2(naive > 1e-3, "far targets drag the naive solution visibly off the projection");
+}
+
+void TestSolver::figure61RhomboidLoopHasOneDegreeOfFreedom_data()
+{
+    QTest::addColumn<double>("a");
+    QTest::newRow("0.3") << 0.3;
+    QTest::newRow("-0.5") << -0.5;
+    QTest::newRow("0.9") << 0.9;
+}
+
+void TestSolver::figure61RhomboidLoopHasOneDegreeOfFreedom()
+{
+    QFETCH(double, a);
+    const auto model = load("rhomboid/rhomboid.urdf");
+    const int n = model->dofCount();
+    const auto loops = loopClosureTasks(*model, Eigen::VectorXd::Zero(n));
+    QCOMPARE(loops.size(), std::size_t(1));
+
+    // the range projector of the loop constraints: trace 3 over the 4 loop joints (ch. 6)
+    KinematicsData data(*model);
+    forwardKinematics(*model, data, Eigen::VectorXd::Zero(n));
+    Eigen::MatrixXd constraint(6, n);
+    taskJacobian(*model, data, loops[0], constraint);
+    const Eigen::MatrixXd range = constraint.completeOrthogonalDecomposition().pseudoInverse() * constraint;
+    double trace = 0.0;
+    for (const char* joint : {"joint1", "joint2", "joint3", "joint4"})
+        trace += range(model->findDof(joint), model->findDof(joint));
+    QVERIFY2(std::abs(trace - 3.0) < 1e-9, qPrintable(QString("trace %1, full %2").arg(trace).arg(range.trace())));
+    QVERIFY(range.col(model->findDof("joint5")).norm() < 1e-9); // joint 5 is not in the loop
+
+    // driving joint 1 moves joints 2–4 along the closed family and keeps the loop closed
+    Solver solver(model);
+    TaskStack stack;
+    Task drive;
+    drive.id = "drive";
+    drive.kind = TaskKind::JointValue;
+    drive.level = 1;
+    drive.dof = model->findDof("joint1");
+    drive.targetValue = a;
+    stack.tasks = {drive};
+    const auto result = solver.solve(stack, Eigen::VectorXd::Zero(n));
+    QVERIFY(result.ok());
+    QVERIFY(result->status == SolveStatus::Converged);
+    const Eigen::VectorXd& q = result->q;
+    QVERIFY(std::abs(q[model->findDof("joint1")] - a) < 1e-6);
+    QVERIFY(std::abs(q[model->findDof("joint2")] + a) < 1e-6);
+    QVERIFY(std::abs(q[model->findDof("joint3")] - a) < 1e-6);
+    QVERIFY(std::abs(q[model->findDof("joint4")] + a) < 1e-6);
+    QCOMPARE(result->tasks.front().id, std::string("loop:rhombus"));
+    QVERIFY2(result->tasks.front().residual <= 1e-9, qPrintable(QString("loop residual %1").arg(result->tasks.front().residual)));
+    // the loop level: 6 rows of which 3 act in the plane, rank 3
+    QCOMPARE(result->levels.front().level, 0);
+    QCOMPARE(result->levels.front().rank, 3);
+    QVERIFY(std::abs(result->levels.front().rows - result->levels.front().rankDefect - 3.0) < 1e-6);
+}
+
+void TestSolver::figure72JointLimitsClosestReachable()
+{
+    const auto model = load("planar3/planar3.urdf");
+    Solver solver(model);
+    const int finger = model->findLink("finger");
+    const double deg = M_PI / 180.0;
+    SolverOptions options;
+    options.lowerLimits = Eigen::Vector3d(45 * deg, -45 * deg, -45 * deg);
+    options.upperLimits = Eigen::Vector3d(90 * deg, 45 * deg, 45 * deg);
+    TaskStack stack;
+    stack.tasks = {positionTask("line", 1, finger, {1.0, 0.0, 0.0}, AxisSelection::line(0)), positionTask("target", 2, finger, {3.0, -1.0, 0.0})};
+    const Eigen::Vector3d seed(60 * deg, -20 * deg, -30 * deg);
+
+    // one iteration at a time: the residual of the target never grows, the line holds
+    Eigen::VectorXd q = seed;
+    double previous = levelResidual(*model, stack, q, 2);
+    for (int iteration = 0; iteration < 60; ++iteration) {
+        options.maxIterations = 1;
+        const auto step = solver.solve(stack, q, options);
+        QVERIFY(step.ok());
+        q = step->q;
+        QVERIFY(insideLimits(q, options.lowerLimits, options.upperLimits));
+        const double residual = levelResidual(*model, stack, q, 2);
+        QVERIFY2(residual <= previous + 1e-12, qPrintable(QString("iteration %1: %2 > %3").arg(iteration).arg(residual).arg(previous)));
+        previous = residual;
+    }
+    options.maxIterations = 200;
+    const auto result = solver.solve(stack, seed, options);
+    QVERIFY(result.ok());
+    QVERIFY(result->status == SolveStatus::LimitedByJointLimits);
+    QVERIFY(insideLimits(result->q, options.lowerLimits, options.upperLimits));
+    const Eigen::Vector3d tip = linkPosition(*model, result->q, finger);
+    QVERIFY(std::abs(tip.y()) < 1e-6);
+
+    // brute force: the reachable point of the line closest to the target
+    double best = -1e9;
+    for (double q1 = 45 * deg; q1 <= 90 * deg + 1e-12; q1 += 0.05 * deg)
+        for (double q2 = -45 * deg; q2 <= 45 * deg + 1e-12; q2 += 0.05 * deg) {
+            const double sine = -(std::sin(q1) + std::sin(q1 + q2));
+            if (std::abs(sine) > 1.0)
+                continue;
+            const double q3 = std::asin(sine) - q1 - q2;
+            if (q3 < -45 * deg || q3 > 45 * deg)
+                continue;
+            best = std::max(best, std::cos(q1) + std::cos(q1 + q2) + std::cos(q1 + q2 + q3));
+        }
+    QVERIFY2(std::abs(tip.x() - best) < 1e-3, qPrintable(QString("finger x %1, best reachable %2").arg(tip.x()).arg(best)));
+    QVERIFY(tip.x() >= best - 1e-3);
+}
+
+void TestSolver::stretchedArmSettlesWithoutOscillation()
+{
+    const auto model = load("planar3/planar3.urdf");
+    Solver solver(model);
+    const int finger = model->findLink("finger");
+    const double heading = 0.5;
+    TaskStack stack;
+    stack.tasks = {positionTask("far", 1, finger, 6.0 * Eigen::Vector3d(std::cos(heading), std::sin(heading), 0.0))};
+    Eigen::VectorXd q = Eigen::Vector3d(-0.4, 1.2, -0.9);
+    double previous = levelResidual(*model, stack, q, 1);
+    SolverOptions one;
+    one.maxIterations = 1;
+    int strides = 0;
+    for (int iteration = 0; iteration < 40; ++iteration) {
+        const auto step = solver.solve(stack, q, one);
+        QVERIFY(step.ok());
+        QVERIFY(step->q.allFinite());
+        q = step->q;
+        const double residual = levelResidual(*model, stack, q, 1);
+        QVERIFY2(residual <= previous + 1e-12, "the residual never grows");
+        strides += residual < previous - 1e-9 ? 1 : 0;
+        previous = residual;
+    }
+    QVERIFY(strides > 3);
+    const auto result = solver.solve(stack, Eigen::Vector3d(-0.4, 1.2, -0.9));
+    QVERIFY(result.ok());
+    QVERIFY(result->status == SolveStatus::ClosestReachable);
+    QVERIFY2(result->iterations < 100, "settles well before the budget");
+    // stretched straight toward the target, 3 m short of it
+    QVERIFY2(std::abs(result->q[1]) < 1e-4 && std::abs(result->q[2]) < 1e-4, qPrintable(QString("bent %1 %2").arg(result->q[1]).arg(result->q[2])));
+    QVERIFY(std::abs(std::remainder(result->q[0] - heading, 2 * M_PI)) < 1e-4);
+    QVERIFY(std::abs(result->tasks[0].residual - 3.0) < 1e-6);
+}
+
+void TestSolver::humanoidCrouchAndWarmStart()
+{
+    const auto model = load("kid/kid.urdf");
+    Solver solver(model);
+    const int n = model->dofCount();
+    const auto [left, right] = squatHands(*model, 0.5);
+    const TaskStack stack = humanoidStack(*model, left, right, Eigen::Vector2d(-0.0026, -0.05));
+    const auto result = solver.solve(stack, Eigen::VectorXd::Zero(n));
+    QVERIFY(result.ok());
+    QVERIFY(result->status != SolveStatus::BudgetExhausted);
+    QVERIFY(insideLimits(result->q, model->lowerLimits(), model->upperLimits()));
+    for (const TaskReport& report : result->tasks)
+        if (report.level < 4)
+            QVERIFY2(report.residual < 1e-6, qPrintable(QString::fromStdString(report.id) + QString(" residual %1").arg(report.residual)));
+    QCOMPARE(result->levels.size(), std::size_t(4));
+    QCOMPARE(result->levels[0].rows, 6);
+    QCOMPARE(result->levels[0].rank, 6);
+    QCOMPARE(result->levels[3].rows, 20);
+    // the rest pose only moves in what the levels above and the joints at their limits leave
+    QVERIFY(result->levels[3].rank >= 1 && result->levels[3].rank <= 20 - 14);
+    QVERIFY(result->timeMs >= 0.0);
+
+    // warm start from the answer: nothing left to do but to confirm the posture is settled
+    const auto again = solver.solve(stack, result->q);
+    QVERIFY(again.ok());
+    QVERIFY((again->q - result->q).norm() < 1e-6);
+    QVERIFY(again->iterations <= 2);
+}
+
+void TestSolver::humanoidPropertyRandomStacks()
+{
+    // 10,000 random stacks and seeds; each runs k iterations, then one more iteration of the full
+    // stack is compared with one iteration of the same stack cut below each level
+    const auto model = load("kid/kid.urdf");
+    Solver solver(model);
+    Solver truncatedSolver(model);
+    const int n = model->dofCount();
+    const Eigen::VectorXd lower = model->lowerLimits();
+    const Eigen::VectorXd upper = model->upperLimits();
+    std::mt19937 random(20240);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::uniform_int_distribution<int> iterationsBefore(0, 8);
+    const auto [zeroLeft, zeroRight] = squatHands(*model, 0.0);
+    double worst = 0.0;
+    int cases = 0;
+    for (; cases < 10000; ++cases) {
+        Eigen::VectorXd seed(n);
+        for (int i = 0; i < n; ++i)
+            seed[i] = lower[i] + (upper[i] - lower[i]) * unit(random);
+        auto jitter = [&](double size) { return Eigen::Vector3d(size * (2 * unit(random) - 1), size * (2 * unit(random) - 1), size * (2 * unit(random) - 1)); };
+        const TaskStack stack = humanoidStack(*model, zeroLeft + jitter(0.25), zeroRight + jitter(0.25),
+                                              Eigen::Vector2d(0.03 * (2 * unit(random) - 1), -0.05 + 0.05 * (2 * unit(random) - 1)));
+        SolverOptions options;
+        options.maxIterations = iterationsBefore(random);
+        const auto before = solver.solve(stack, seed, options);
+        QVERIFY(before.ok());
+        QVERIFY(before->q.allFinite());
+        QVERIFY(insideLimits(before->q, lower, upper));
+        options.maxIterations = 1;
+        const auto full = solver.solve(stack, before->q, options);
+        QVERIFY(full.ok());
+        QVERIFY(full->q.allFinite());
+        QVERIFY(insideLimits(full->q, lower, upper));
+        for (const TaskReport& report : full->tasks)
+            QVERIFY(std::isfinite(report.residual));
+        for (int level = 1; level <= 3; ++level) {
+            const auto truncated = truncatedSolver.solve(levelsUpTo(stack, level), before->q, options);
+            QVERIFY(truncated.ok());
+            const double worsening = levelResidual(*model, stack, full->q, level) - levelResidual(*model, stack, truncated->q, level);
+            worst = std::max(worst, worsening);
+            if (worsening > 1e-9)
+                QFAIL(qPrintable(QString("case %1: level %2 worsened by %3 by the levels below").arg(cases).arg(level).arg(worsening)));
+        }
+    }
+    qInfo("%d cases, worst worsening of a level by the levels below: %.2e", cases, worst);
+}
+
+void TestSolver::lockedJointsAndWeights()
+{
+    const auto model = load("planar3/planar3.urdf");
+    Solver solver(model);
+    const int finger = model->findLink("finger");
+    TaskStack stack;
+    stack.tasks = {positionTask("reach", 1, finger, {1.5, 1.5, 0.0})};
+    const Eigen::Vector3d seed(0.2, 0.2, 0.2);
+
+    SolverOptions locked;
+    locked.locked = {false, true, false};
+    const auto withLock = solver.solve(stack, seed, locked);
+    QVERIFY(withLock.ok());
+    QCOMPARE(withLock->q[1], 0.2);
+    QVERIFY(withLock->tasks[0].residual < 1e-6); // two joints still reach a point in the plane
+
+    // redundant: a heavy joint moves less (the thesis's W, eq. 3.5); the point is reached anyway
+    TaskStack onLine;
+    onLine.tasks = {positionTask("x", 1, finger, {2.0, 0.0, 0.0}, AxisSelection::axis(0))};
+    SolverOptions light, heavy;
+    heavy.jointWeights = Eigen::Vector3d(100.0, 1.0, 1.0);
+    const auto a = solver.solve(onLine, seed, light);
+    const auto b = solver.solve(onLine, seed, heavy);
+    QVERIFY(a.ok() && b.ok());
+    QVERIFY(a->tasks[0].residual < 1e-6 && b->tasks[0].residual < 1e-6);
+    QVERIFY(std::abs(b->q[0] - seed[0]) < std::abs(a->q[0] - seed[0]));
+}
+
+void TestSolver::mimicJointsStayExact()
+{
+    const std::string inertial = R"(<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>)";
+    const std::string limit = R"(<limit lower="-3" upper="3" effort="1" velocity="1"/>)";
+    const std::string xml = R"(<robot name="mimic3">)"
+                            "<link name=\"base\">" + inertial + "</link><link name=\"l1\">" + inertial + "</link><link name=\"l2\">" + inertial +
+                            "</link><link name=\"l3\">" + inertial + "</link><link name=\"finger\">" + inertial + "</link>"
+                            R"(<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>)" + limit + "</joint>"
+                            R"(<joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="1 0 0"/><axis xyz="0 0 1"/>)" + limit + "</joint>"
+                            R"(<joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/><origin xyz="1 0 0"/><axis xyz="0 0 1"/>)" + limit +
+                            R"(<mimic joint="j2" multiplier="0.5" offset="0.1"/></joint>)"
+                            R"(<joint name="tip" type="fixed"><parent link="l3"/><child link="finger"/><origin xyz="1 0 0"/></joint></robot>)";
+    const auto loaded = loadUrdfString(xml, "mimic3", "");
+    QVERIFY2(loaded.ok(), loaded.ok() ? "" : loaded.error().message().c_str());
+    const auto model = loaded->model;
+    QCOMPARE(model->dofCount(), 2);
+    Solver solver(model);
+    TaskStack stack;
+    stack.tasks = {positionTask("reach", 1, model->findLink("finger"), {1.2, 1.9, 0.0})};
+    const auto result = solver.solve(stack, Eigen::Vector2d(0.1, 0.1));
+    QVERIFY(result.ok());
+    QVERIFY(result->tasks[0].residual < 1e-6);
+    KinematicsData data(*model);
+    forwardKinematics(*model, data, result->q);
+    const int j3 = model->findJoint("j3");
+    QCOMPARE(data.jointValues[j3], 0.5 * result->q[model->findDof("j2")] + 0.1);
+}
+
+void TestSolver::rejectsNonFiniteInput_data()
+{
+    QTest::addColumn<int>("what");
+    QTest::addColumn<QString>("where");
+    QTest::newRow("NaN target") << 0 << "task 'reach'";
+    QTest::newRow("infinite weight") << 1 << "task 'reach'";
+    QTest::newRow("NaN seed") << 2 << "seed";
+    QTest::newRow("unknown link") << 3 << "task 'reach'";
+    QTest::newRow("wrong seed size") << 4 << "seed";
+    QTest::newRow("NaN rest pose") << 5 << "task 'rest'";
+    QTest::newRow("zero quaternion") << 6 << "task 'reach'";
+}
+
+void TestSolver::rejectsNonFiniteInput()
+{
+    QFETCH(int, what);
+    QFETCH(QString, where);
+    const auto model = load("planar3/planar3.urdf");
+    Solver solver(model);
+    TaskStack stack;
+    stack.tasks = {positionTask("reach", 1, model->findLink("finger"), {1.0, 1.0, 0.0})};
+    Task rest;
+    rest.id = "rest";
+    rest.kind = TaskKind::Posture;
+    rest.level = 2;
+    rest.restPose = Eigen::Vector3d::Zero();
+    stack.tasks.push_back(rest);
+    Eigen::VectorXd seed = Eigen::Vector3d(0.1, 0.2, 0.3);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    switch (what) {
+    case 0: stack.tasks[0].targetPosition.y() = nan; break;
+    case 1: stack.tasks[0].weight = std::numeric_limits<double>::infinity(); break;
+    case 2: seed[1] = nan; break;
+    case 3: stack.tasks[0].link = 99; break;
+    case 4: seed = Eigen::Vector2d(0, 0); break;
+    case 5: stack.tasks[1].restPose[2] = nan; break;
+    case 6: stack.tasks[0].kind = TaskKind::Pose; stack.tasks[0].targetOrientation.coeffs().setZero(); break;
+    }
+    const auto result = solver.solve(stack, seed);
+    QVERIFY(!result.ok());
+    QCOMPARE(QString::fromStdString(result.error().where), where);
+    QVERIFY(!result.error().reason.empty());
+    // the solver is still usable afterwards
+    stack.tasks[0] = positionTask("reach", 1, model->findLink("finger"), {1.0, 1.0, 0.0});
+    stack.tasks[1].restPose = Eigen::Vector3d::Zero();
+    QVERIFY(solver.solve(stack, Eigen::Vector3d(0.1, 0.2, 0.3)).ok());
+}
+
+void TestSolver::singularConfigurationsStayFinite()
+{
+    // stretched limb and aligned axes at the seed, targets along the singular direction
+    const auto model = load("arm6/arm6.urdf");
+    Solver solver(model);
+    const int tool = model->findLink("tool0");
+    TaskStack stack;
+    Task pose;
+    pose.id = "pose";
+    pose.kind = TaskKind::Pose;
+    pose.link = tool;
+    pose.targetPosition = Eigen::Vector3d(2.0, 0.0, 0.725); // beyond reach, straight ahead
+    pose.targetOrientation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+    stack.tasks = {pose};
+    for (const Eigen::VectorXd& seed : {Eigen::VectorXd(Eigen::VectorXd::Zero(6)), Eigen::VectorXd(Eigen::VectorXd::Constant(6, 1e-9))}) {
+        const auto result = solver.solve(stack, seed);
+        QVERIFY(result.ok());
+        QVERIFY(result->q.allFinite());
+        QVERIFY(std::isfinite(result->tasks[0].residual));
+        QVERIFY(std::isfinite(result->levels[0].rankDefect));
+    }
+}
+
+void TestSolver::budgetIsReported()
+{
+    const auto model = load("kid/kid.urdf");
+    Solver solver(model);
+    const auto [left, right] = squatHands(*model, 0.5);
+    SolverOptions options;
+    options.maxIterations = 1;
+    const auto result = solver.solve(humanoidStack(*model, left, right, Eigen::Vector2d(-0.0026, -0.05)), Eigen::VectorXd::Zero(20), options);
+    QVERIFY(result.ok());
+    QVERIFY(result->status == SolveStatus::BudgetExhausted);
+    QCOMPARE(result->iterations, 1);
+    QCOMPARE(toString(SolveStatus::LimitedByJointLimits), std::string_view("limited_by_joint_limits"));
+}
+
+void TestSolver::iterationsAllocateNothing()
+{
+    // once a stack has been solved, further iterations allocate nothing: a solve of 1 iteration
+    // and one of many allocate the same (the result itself is all that is allocated)
+    const auto model = load("kid/kid.urdf");
+    Solver solver(model);
+    const auto [left, right] = squatHands(*model, 0.5);
+    const TaskStack stack = humanoidStack(*model, left, right, Eigen::Vector2d(-0.0026, -0.05));
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(20);
+    SolverOptions one, many;
+    one.maxIterations = 1;
+    many.maxIterations = 50;
+    QVERIFY(solver.solve(stack, zero, many).ok()); // sizes the workspace
+    long oneCount = 0, manyCount = 0;
+    int iterations = 0;
+    {
+        test::AllocationScope scope;
+        const auto result = solver.solve(stack, zero, one);
+        oneCount = scope.count();
+    }
+    {
+        test::AllocationScope scope;
+        const auto result = solver.solve(stack, zero, many);
+        manyCount = scope.count();
+        iterations = result->iterations;
+    }
+    QVERIFY(iterations > 3);
+    QCOMPARE(manyCount, oneCount);
+    QVERIFY(oneCount < 20);
+}
+
+QTEST_GUILESS_MAIN(TestSolver)
+#include "test_solver.moc"
