@@ -1,0 +1,126 @@
+// marionette-cli bake: a clip of a project sampled into a joint trajectory file.
+
+#include "arguments.hpp"
+#include "commands.hpp"
+#include "motion_cli.hpp"
+
+#include <marionette/bake.hpp>
+#include <marionette/feasibility.hpp>
+#include <marionette/solver.hpp>
+#include <marionette/trajectory_io.hpp>
+
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace marionette::cli {
+
+namespace {
+
+std::string formatNumber(double value, int digits = 6)
+{
+    std::ostringstream text;
+    text << std::setprecision(digits) << value;
+    return text.str();
+}
+
+} // namespace
+
+int runBake(const Arguments& args)
+{
+    const std::string command = "marionette-cli bake";
+    ArgumentParser parser(command, "marionette-cli bake PROJECT [--clip NAME] [--rate HZ] -o OUT.csv|.yaml|.gltf|.glb|.json\n\n"
+                                   "Samples a clip (the project's first unless named) at a fixed rate, re-solving the whole body at\n"
+                                   "task-space samples, and writes the joint trajectory in the format the extension names: CSV\n"
+                                   "(with a .meta.json sidecar), ROS 2 JointTrajectory YAML, glTF 2.0 (.gltf + .bin, or .glb) or\n"
+                                   "Marionette's JSON trajectory. Prints a summary with the feasibility verdict.");
+    parser.addOption("--clip", "the clip to bake, by id or name (default: the first)", "NAME");
+    parser.addOption("--rate", "samples per second (default: the project's export rate, usually 100)", "HZ");
+    parser.addOption("-o", "the output file; its extension picks the format", "OUT");
+    addProjectOptions(parser);
+    if (!parser.parse(args)) {
+        std::cerr << command << ": " << parser.error() << "\n";
+        return 2;
+    }
+    if (parser.helpRequested()) {
+        std::cout << parser.helpText();
+        return 0;
+    }
+    if (parser.positionals().size() != 1) {
+        std::cerr << command << ": expected one project file, got " << parser.positionals().size() << "\n" << parser.helpText();
+        return 2;
+    }
+    const auto out = parser.value("-o");
+    if (!out) {
+        std::cerr << command << ": -o OUT is required\n";
+        return 2;
+    }
+    if (!writerForPath(*out)) {
+        std::cerr << command << ": '" << *out << "': unknown trajectory format: use .csv, .yaml, .gltf, .glb or .json\n";
+        return 2;
+    }
+    const auto rate = parser.number("--rate", 0.0);
+    if (!rate || *rate < 0.0) {
+        std::cerr << command << ": " << (rate ? "option '--rate' must be positive" : parser.error()) << "\n";
+        return 2;
+    }
+
+    auto loaded = loadProjectForCli(command, parser, parser.positionals().front());
+    if (!loaded)
+        return 2;
+    const Project& project = loaded->project;
+    const Model& model = *loaded->model;
+    if (project.clips.empty()) {
+        std::cerr << command << ": " << loaded->path << ": the project has no clip\n";
+        return 2;
+    }
+    const Clip* clip = parser.value("--clip") ? project.findClip(*parser.value("--clip")) : &project.clips.front();
+    if (!clip) {
+        std::cerr << command << ": " << loaded->path << ": no clip named '" << *parser.value("--clip") << "'\n";
+        return 2;
+    }
+
+    // progress on stderr once a bake takes longer than a second
+    Solver solver(loaded->model);
+    const auto start = std::chrono::steady_clock::now();
+    auto lastReport = start;
+    bool reported = false;
+    BakeOptions options;
+    options.rate = *rate;
+    options.progress = [&](int done, int total) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - start < std::chrono::seconds(1) || (now - lastReport < std::chrono::milliseconds(250) && done < total))
+            return;
+        lastReport = now;
+        reported = true;
+        std::cerr << "\rbaking '" << clip->name << "': " << done << "/" << total << " frames (" << (100 * done / total) << "%)" << std::flush;
+    };
+    auto baked = bakeClip(project, model, *clip, solverFunction(solver), options);
+    if (reported)
+        std::cerr << "\n";
+    if (!baked) {
+        std::cerr << command << ": " << loaded->path << ": " << baked.error().message() << "\n";
+        return 2;
+    }
+    if (auto error = writeTrajectory(*out, model, baked.value())) {
+        std::cerr << command << ": " << error->message() << "\n";
+        return 2;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    const FeasibilityReport report = checkFeasibility(project, model, baked.value());
+    std::string worstTask;
+    const double worst = baked->worstResidual(project, &worstTask);
+    std::cout << "baked clip '" << clip->name << "' (" << clip->id << "): " << baked->frameCount() << " frames, " << formatNumber(baked->duration())
+              << " s at " << formatNumber(baked->rate) << " Hz, " << baked->solves << " whole-body solves in " << formatNumber(seconds, 3) << " s\n"
+              << "wrote " << *out << (writerForPath(*out)->name() == "csv" ? " and " + csvSidecarPath(*out) : std::string()) << "\n"
+              << "worst task residual " << formatNumber(worst, 3) << (worstTask.empty() ? "" : " (" + worstTask + ")") << "\n"
+              << "feasibility: "
+              << (report.feasible() ? std::string("feasible")
+                                    : "NOT feasible, " + std::to_string(report.violations.size()) + " violation(s); see 'marionette-cli check'")
+              << "\n";
+    return 0;
+}
+
+} // namespace marionette::cli

@@ -1,0 +1,126 @@
+// marionette-cli check: is every clip of a project feasible for the robot?
+
+#include "arguments.hpp"
+#include "commands.hpp"
+#include "motion_cli.hpp"
+
+#include <marionette/bake.hpp>
+#include <marionette/feasibility.hpp>
+#include <marionette/solver.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace marionette::cli {
+
+int runCheck(const Arguments& args)
+{
+    const std::string command = "marionette-cli check";
+    ArgumentParser parser(command, "marionette-cli check PROJECT [--clip NAME] [--fix-timing [-o FIXED.marionette]] [--json]\n\n"
+                                   "Bakes each clip (or the one named) and checks every frame: joint position, velocity and\n"
+                                   "acceleration limits, the centre of mass over the support polygon of the pinned feet, loop\n"
+                                   "closures and task residuals. Exit status 0 when feasible, 1 when not, 2 on bad input.\n"
+                                   "--fix-timing slows a clip down uniformly until its velocities and accelerations fit, and\n"
+                                   "says by what factor; -o saves the project with the slower clips.");
+    parser.addOption("--clip", "check only this clip, by id or name", "NAME");
+    parser.addOption("--rate", "samples per second (default: the project's export rate)", "HZ");
+    parser.addFlag("--fix-timing", "scale time uniformly so that velocity and acceleration limits hold");
+    parser.addOption("-o", "with --fix-timing: save the fixed project here", "FIXED");
+    parser.addFlag("--json", "print one JSON object instead of text");
+    addProjectOptions(parser);
+    if (!parser.parse(args)) {
+        std::cerr << command << ": " << parser.error() << "\n";
+        return 2;
+    }
+    if (parser.helpRequested()) {
+        std::cout << parser.helpText();
+        return 0;
+    }
+    if (parser.positionals().size() != 1) {
+        std::cerr << command << ": expected one project file, got " << parser.positionals().size() << "\n" << parser.helpText();
+        return 2;
+    }
+    if (parser.has("-o") && !parser.has("--fix-timing")) {
+        std::cerr << command << ": -o only makes sense with --fix-timing\n";
+        return 2;
+    }
+    const auto rate = parser.number("--rate", 0.0);
+    if (!rate || *rate < 0.0) {
+        std::cerr << command << ": " << (rate ? "option '--rate' must be positive" : parser.error()) << "\n";
+        return 2;
+    }
+    auto loaded = loadProjectForCli(command, parser, parser.positionals().front());
+    if (!loaded)
+        return 2;
+    Project& project = loaded->project;
+    const Model& model = *loaded->model;
+    std::vector<Clip*> clips;
+    if (const auto name = parser.value("--clip")) {
+        Clip* clip = project.findClip(*name);
+        if (!clip) {
+            std::cerr << command << ": " << loaded->path << ": no clip named '" << *name << "'\n";
+            return 2;
+        }
+        clips.push_back(clip);
+    } else {
+        for (Clip& clip : project.clips)
+            clips.push_back(&clip);
+    }
+    if (clips.empty()) {
+        std::cerr << command << ": " << loaded->path << ": the project has no clip\n";
+        return 2;
+    }
+
+    Solver solver(loaded->model);
+    const SolveFunction solve = solverFunction(solver);
+    BakeOptions options;
+    options.rate = *rate;
+    bool allFeasible = true;
+    nlohmann::json reports = nlohmann::json::array();
+    std::ostringstream text;
+    for (Clip* clip : clips) {
+        auto baked = bakeClip(project, model, *clip, solve, options);
+        if (!baked) {
+            std::cerr << command << ": " << loaded->path << ": " << baked.error().message() << "\n";
+            return 2;
+        }
+        FeasibilityReport report = checkFeasibility(project, model, baked.value());
+        nlohmann::json json = reportToJson(report);
+        text << reportToText(report);
+        if (parser.has("--fix-timing") && report.timingFactor > 1.0) {
+            const double speedBefore = clip->speed;
+            auto fixed = fixTiming(project, model, *clip, solve, options);
+            if (!fixed) {
+                std::cerr << command << ": " << loaded->path << ": " << fixed.error().message() << "\n";
+                return 2;
+            }
+            report = fixed->report;
+            std::ostringstream factor;
+            factor << std::setprecision(6) << fixed->factor;
+            text << "  timing fix: time scaled by " << factor.str() << " (speed " << speedBefore << " → " << clip->speed << ", "
+                 << std::setprecision(6) << fixed->baked.duration() << " s)\n"
+                 << "  after the fix: " << reportToText(report);
+            json = reportToJson(report);
+            json["timing_fix"] = {{"factor", fixed->factor}, {"speed_before", speedBefore}, {"speed_after", clip->speed}};
+        }
+        allFeasible = allFeasible && report.feasible();
+        reports.push_back(json);
+    }
+    if (const auto out = parser.value("-o")) {
+        if (auto error = saveProject(*out, model, project)) {
+            std::cerr << command << ": " << error->message() << "\n";
+            return 2;
+        }
+        text << "saved the fixed project to " << *out << "\n";
+    }
+    if (parser.has("--json"))
+        std::cout << nlohmann::json{{"project", loaded->path}, {"feasible", allFeasible}, {"clips", reports}}.dump(2) << "\n";
+    else
+        std::cout << text.str() << (allFeasible ? "feasible\n" : "NOT feasible\n");
+    return allFeasible ? 0 : 1;
+}
+
+} // namespace marionette::cli

@@ -1,0 +1,73 @@
+#pragma once
+// Baking: a clip sampled at a fixed rate into a joint trajectory. Task-space segments re-solve the
+// whole body at every sample, warm-started from the previous one; joint-space segments take the
+// interpolated joint values. Deterministic: the same project bakes to the same numbers.
+//
+// Times are playback times (clip time / speed) in seconds; positions rad or m, velocities rad/s or
+// m/s, accelerations rad/s² or m/s², one row per degree of freedom, one column per frame.
+
+#include "marionette/model.hpp"
+#include "marionette/motion.hpp"
+#include "marionette/project.hpp"
+#include "marionette/result.hpp"
+#include "marionette/solver.hpp"
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace marionette {
+
+// Solves one stack from a seed; bakeClip calls it for every task-space sample. Usually
+// Solver::solve (see solverFunction); tests may pass another.
+using SolveFunction = std::function<Result<SolveResult>(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options)>;
+
+// Wraps a Solver (which must outlive the function).
+SolveFunction solverFunction(Solver& solver);
+
+struct BakeOptions {
+    double rate = 0.0; // Hz; 0 takes the project's export rate
+    // called after each frame with (frames done, frames in all); may be empty
+    std::function<void(int, int)> progress;
+};
+
+struct BakedClip {
+    std::string clipId;
+    std::string clipName;
+    double rate = 100.0;                 // Hz
+    double speed = 1.0;                  // the clip's speed factor when baked
+    bool loop = false;
+    std::string urdfSha256;
+    std::vector<std::string> jointNames; // one per degree of freedom, in the model's order
+    std::vector<std::string> taskIds;    // the stack's tasks, in stack order
+    int anchorLink = 0;
+    Eigen::Isometry3d anchorInWorld = Eigen::Isometry3d::Identity();
+
+    Eigen::MatrixXd positions;     // dofCount × frames
+    Eigen::MatrixXd velocities;    // dofCount × frames
+    Eigen::MatrixXd accelerations; // dofCount × frames
+    Eigen::MatrixXd residuals;     // tasks × frames: norm of each active task's error, NaN when inactive
+    std::vector<InterpolationSpace> spaces; // per frame: how the frame was made
+    int solves = 0;                // task-space samples solved
+    int solverIterations = 0;      // summed over the solves
+
+    int frameCount() const { return static_cast<int>(positions.cols()); }
+    double time(int frame) const { return frame / rate; } // s, playback time
+    double duration() const { return frameCount() > 0 ? time(frameCount() - 1) : 0.0; }
+    // the largest residual of any active task that is not a posture task, and which task
+    double worstResidual(const Project& project, std::string* taskId = nullptr) const;
+};
+
+// Bakes `clip` of `project` for `model`. `solve` may be empty when every segment is in joint space.
+// Fails on a clip without keyframes, a rate that is not positive and finite, a solver error.
+Result<BakedClip> bakeClip(const Project& project, const Model& model, const Clip& clip, const SolveFunction& solve,
+                           const BakeOptions& options = {});
+
+// Number of frames a clip bakes to at `rate`: every 1/rate s of playback, both ends included.
+int frameCountOf(const Clip& clip, double rate);
+
+// Whether a clip needs the solver (some segment is in task space).
+bool needsSolver(const Clip& clip);
+
+} // namespace marionette

@@ -1,0 +1,176 @@
+// marionette-cli bake and check, run as a user runs them: formats by extension, summaries,
+// exit codes (0 feasible, 1 not, 2 bad input) and the timing fix.
+
+#include "testsupport.hpp"
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace test = marionette::test;
+
+class TestCliMotion : public QObject {
+    Q_OBJECT
+
+private slots:
+    void bakeWritesEachFormat_data();
+    void bakeWritesEachFormat();
+    void checkPassesTheSamples();
+    void checkJson();
+    void tooFastFailsThenFixTimingPasses();
+    void badInputExitsTwo_data();
+    void badInputExitsTwo();
+};
+
+namespace {
+
+struct Run {
+    int exitCode = -1;
+    QByteArray out;
+    QByteArray err;
+};
+
+Run cli(const QStringList& arguments)
+{
+    QProcess process;
+    process.start(QStringLiteral(MARIONETTE_CLI), arguments);
+    process.waitForFinished(120000);
+    return Run{process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1, process.readAllStandardOutput(), process.readAllStandardError()};
+}
+
+QString sample(const char* name) { return test::robotsDir() + "/../resources/projects/" + name; }
+
+// the squat played six times too fast, in a temporary folder
+QString tooFastSquat(const QTemporaryDir& dir)
+{
+    QFile file(sample("kid_squat.marionette"));
+    file.open(QIODevice::ReadOnly);
+    QJsonObject doc = QJsonDocument::fromJson(file.readAll()).object();
+    QJsonObject robot = doc["robot"].toObject();
+    robot["urdf"] = QDir(test::robotsDir()).absoluteFilePath("kid/kid.urdf");
+    doc["robot"] = robot;
+    QJsonArray clips = doc["clips"].toArray();
+    QJsonObject clip = clips[0].toObject();
+    clip["speed"] = 6.0;
+    clips[0] = clip;
+    doc["clips"] = clips;
+    const QString path = dir.filePath("fast.marionette");
+    QFile out(path);
+    out.open(QIODevice::WriteOnly);
+    out.write(QJsonDocument(doc).toJson());
+    return path;
+}
+
+} // namespace
+
+void TestCliMotion::bakeWritesEachFormat_data()
+{
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<QStringList>("expected");
+    QTest::newRow("csv") << "squat.csv" << QStringList{"squat.csv", "squat.meta.json"};
+    QTest::newRow("yaml") << "squat.yaml" << QStringList{"squat.yaml"};
+    QTest::newRow("gltf") << "squat.gltf" << QStringList{"squat.gltf", "squat.bin"};
+    QTest::newRow("glb") << "squat.glb" << QStringList{"squat.glb"};
+    QTest::newRow("json") << "squat.json" << QStringList{"squat.json"};
+}
+
+void TestCliMotion::bakeWritesEachFormat()
+{
+    QFETCH(QString, file);
+    QFETCH(QStringList, expected);
+    QTemporaryDir dir;
+    const Run run = cli({"bake", sample("kid_squat.marionette"), "--rate", "50", "-o", dir.filePath(file)});
+    QVERIFY2(run.exitCode == 0, run.err.constData());
+    for (const QString& name : expected)
+        QVERIFY2(QFileInfo(dir.filePath(name)).size() > 0, qPrintable(name));
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::Hidden).size(), expected.size()); // no temporary files
+    const QString summary = QString::fromUtf8(run.out);
+    QVERIFY2(summary.contains("301 frames, 6 s at 50 Hz"), run.out.constData());
+    QVERIFY(summary.contains("worst task residual"));
+    QVERIFY(summary.contains("feasibility: feasible"));
+    if (file.endsWith(".csv")) {
+        QFile csv(dir.filePath(file));
+        csv.open(QIODevice::ReadOnly);
+        QVERIFY(csv.readLine().startsWith("time,head_yaw,"));
+    }
+}
+
+void TestCliMotion::checkPassesTheSamples()
+{
+    for (const char* name : {"kid_wave.marionette", "kid_squat.marionette", "kid_kick.marionette", "arm7_square.marionette"}) {
+        const Run run = cli({"check", sample(name)});
+        QVERIFY2(run.exitCode == 0, run.out.constData());
+        QVERIFY(run.out.endsWith("feasible\n"));
+    }
+}
+
+void TestCliMotion::checkJson()
+{
+    const Run run = cli({"check", sample("kid_kick.marionette"), "--clip", "kick", "--json"});
+    QCOMPARE(run.exitCode, 0);
+    const QJsonObject json = QJsonDocument::fromJson(run.out).object();
+    QVERIFY(json["feasible"].toBool());
+    const QJsonArray clips = json["clips"].toArray();
+    QCOMPARE(clips.size(), 1);
+    const QJsonObject clip = clips[0].toObject();
+    for (const char* key : {"clip", "feasible", "frames", "duration_s", "rate_hz", "worst_task_residual", "support_distance_m", "timing_factor", "violations"})
+        QVERIFY2(clip.contains(key), key);
+    QCOMPARE(clip["frames"].toInt(), 1001);
+}
+
+void TestCliMotion::tooFastFailsThenFixTimingPasses()
+{
+    QTemporaryDir dir;
+    const QString fast = tooFastSquat(dir);
+    const Run failing = cli({"check", fast});
+    QCOMPARE(failing.exitCode, 1);
+    QVERIFY(failing.out.contains("velocity limit"));
+    QVERIFY(failing.out.contains("times slower"));
+
+    const Run json = cli({"check", fast, "--json"});
+    QCOMPARE(json.exitCode, 1);
+    const QJsonObject report = QJsonDocument::fromJson(json.out).object()["clips"].toArray()[0].toObject();
+    const QJsonObject violation = report["violations"].toArray()[0].toObject();
+    for (const char* key : {"kind", "subject", "start_s", "end_s", "worst", "limit", "unit"})
+        QVERIFY2(violation.contains(key), key);
+
+    const QString fixedPath = dir.filePath("fixed.marionette");
+    const Run fixing = cli({"check", fast, "--fix-timing", "-o", fixedPath});
+    QVERIFY2(fixing.exitCode == 0, fixing.out.constData());
+    QVERIFY(fixing.out.contains("time scaled by"));
+    const Run fixed = cli({"check", fixedPath});
+    QVERIFY2(fixed.exitCode == 0, fixed.out.constData());
+}
+
+void TestCliMotion::badInputExitsTwo_data()
+{
+    QTest::addColumn<QStringList>("arguments");
+    QTest::addColumn<QString>("mention");
+    const QString squat = sample("kid_squat.marionette");
+    const QString broken = QStringLiteral(MARIONETTE_TEST_DATA_DIR "/projects/truncated.marionette");
+    QTest::newRow("no project") << QStringList{"check"} << "expected one project file";
+    QTest::newRow("missing project") << QStringList{"check", "/nowhere/x.marionette"} << "/nowhere/x.marionette: no such file";
+    QTest::newRow("truncated project") << QStringList{"check", broken} << "truncated.marionette: line ";
+    QTest::newRow("unknown clip") << QStringList{"check", squat, "--clip", "moonwalk"} << "no clip named 'moonwalk'";
+    QTest::newRow("bake without output") << QStringList{"bake", squat} << "-o OUT is required";
+    QTest::newRow("bake to an unknown format") << QStringList{"bake", squat, "-o", "/tmp/x.txt"} << "unknown trajectory format";
+    QTest::newRow("bad rate") << QStringList{"bake", squat, "--rate", "fast", "-o", "/tmp/x.csv"} << "is not a finite number";
+    QTest::newRow("bad rename") << QStringList{"check", squat, "--rename", "l_knee"} << "--rename expects OLD=NEW";
+    QTest::newRow("-o without --fix-timing") << QStringList{"check", squat, "-o", "/tmp/x.marionette"} << "only makes sense with --fix-timing";
+}
+
+void TestCliMotion::badInputExitsTwo()
+{
+    QFETCH(QStringList, arguments);
+    QFETCH(QString, mention);
+    const Run run = cli(arguments);
+    QCOMPARE(run.exitCode, 2);
+    QVERIFY(run.out.isEmpty());
+    QVERIFY2(QString::fromUtf8(run.err).contains(mention), run.err.constData());
+}
+
+QTEST_GUILESS_MAIN(TestCliMotion)
+#include "test_cli_motion.moc"
