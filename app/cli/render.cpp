@@ -1,0 +1,274 @@
+// marionette-cli render: pictures of a robot at a pose, headless through OSMesa.
+
+#include "arguments.hpp"
+#include "commands.hpp"
+
+#include <marionette/kinematics.hpp>
+#include <marionette/render/meshcache.hpp>
+#include <marionette/render/offscreen.hpp>
+#include <marionette/render/robotvisuals.hpp>
+#include <marionette/render/scene.hpp>
+#include <marionette/urdf.hpp>
+
+#include <QImage>
+#include <QImageWriter>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdlib>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+namespace marionette::cli {
+
+namespace {
+
+constexpr const char* usage =
+    "marionette-cli render ROBOT.urdf|PROJECT [--package-path DIR]... [--pose JOINT=VALUE ...]\n"
+    "                      [--clip NAME --frames A:B] [--camera front|side|top|iso|AZ,EL,DIST]\n"
+    "                      [--size WxH] [--turntable N] -o out.png | out-%04d.png\n\n"
+    "Renders the robot headless (OSMesa, no display needed) into PNG files. Joint values are in\n"
+    "rad (or m for prismatic joints), or in degrees with a 'deg' suffix; joints not given stay at 0.\n"
+    "The robot rests on the ground (its lowest point at z = 0). --camera AZ,EL,DIST gives the\n"
+    "azimuth and elevation (deg) and the distance (m) from the robot's centre; presets frame the\n"
+    "whole robot. --turntable N renders N frames around the robot into a %d pattern.";
+
+struct Failure {
+    std::string message;
+};
+
+[[noreturn]] void fail(const std::string& message) { throw Failure{message}; }
+
+double parseNumber(const std::string& text, const std::string& what)
+{
+    char* end = nullptr;
+    errno = 0;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(value))
+        fail(what + ": '" + text + "' is not a number");
+    return value;
+}
+
+// "name=value" with value in rad/m or "30deg".
+void applyPose(const Model& model, const std::string& assignment, Eigen::VectorXd& q)
+{
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+        fail("--pose: '" + assignment + "' is not JOINT=VALUE");
+    const std::string name = assignment.substr(0, eq);
+    std::string text = assignment.substr(eq + 1);
+    double scale = 1.0;
+    if (text.size() > 3 && text.compare(text.size() - 3, 3, "deg") == 0) {
+        text.resize(text.size() - 3);
+        scale = std::numbers::pi / 180.0;
+    }
+    const double value = parseNumber(text, "--pose " + name) * scale;
+    const int joint = model.findJoint(name);
+    if (joint < 0)
+        fail("--pose: unknown joint '" + name + "'");
+    const int dof = model.findDof(name);
+    if (dof < 0)
+        fail("--pose: joint '" + name + "' is " + (model.joints[joint].isMimic() ? "a mimic joint" : "fixed")
+             + " and cannot be set");
+    q[dof] = value;
+}
+
+std::pair<int, int> parseSize(const std::string& text)
+{
+    int width = 0, height = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &extra) != 3 || (x != 'x' && x != 'X')
+        || width < 1 || height < 1 || width > 8192 || height > 8192)
+        fail("--size: '" + text + "' is not WxH with 1 ≤ W, H ≤ 8192 (e.g. 1280x720)");
+    return {width, height};
+}
+
+std::string lower(std::string text)
+{
+    std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return text;
+}
+
+std::string frameFile(const std::string& pattern, int frame)
+{
+    if (pattern.find('%') == std::string::npos)
+        return pattern;
+    char buffer[4096];
+    std::snprintf(buffer, sizeof buffer, pattern.c_str(), frame);
+    return buffer;
+}
+
+// Checks an output pattern: one %d-style field at most, and only when there are several frames.
+void checkOutput(const std::string& pattern, int frames)
+{
+    const auto percent = pattern.find('%');
+    if (frames > 1 && percent == std::string::npos)
+        fail("-o: several frames need a numbered file name such as out-%04d.png");
+    if (percent != std::string::npos) {
+        const auto conversion = pattern.find_first_not_of("0123456789", percent + 1);
+        if (conversion == std::string::npos || pattern[conversion] != 'd' || pattern.find('%', conversion) != std::string::npos)
+            fail("-o: '" + pattern + "' must hold exactly one %d field (e.g. out-%04d.png)");
+    }
+    const std::filesystem::path first(frameFile(pattern, 0));
+    const std::filesystem::path dir = first.parent_path().empty() ? std::filesystem::path(".") : first.parent_path();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+        fail("-o: cannot write '" + first.string() + "': folder '" + dir.string() + "' does not exist");
+}
+
+int render(ArgumentParser& parser)
+{
+    const auto& positionals = parser.positionals();
+    if (positionals.empty())
+        fail("give a robot (ROBOT.urdf)");
+    const std::string input = positionals.front();
+    if (lower(std::filesystem::path(input).extension().string()) != ".urdf")
+        fail(input + ": project files are not supported yet (give a .urdf)");
+    if (parser.has("--clip") || parser.has("--frames"))
+        fail("--clip/--frames: clips live in project files, which are not supported yet");
+
+    // options, all checked before any work
+    std::vector<std::string> assignments;
+    for (const std::string& value : parser.values("--pose")) {
+        std::stringstream list(value);
+        for (std::string item; std::getline(list, item, ',');)
+            if (!item.empty())
+                assignments.push_back(item);
+    }
+    for (std::size_t i = 1; i < positionals.size(); ++i) {
+        if (positionals[i].find('=') == std::string::npos)
+            fail("unexpected argument '" + positionals[i] + "'");
+        assignments.push_back(positionals[i]);
+    }
+    const auto [width, height] = parseSize(parser.value("--size").value_or("1280x720"));
+    int frames = 1;
+    if (const auto turntable = parser.value("--turntable")) {
+        frames = static_cast<int>(parseNumber(*turntable, "--turntable"));
+        if (frames < 1 || frames > 100000 || std::to_string(frames) != *turntable)
+            fail("--turntable: '" + *turntable + "' is not a whole number of frames ≥ 1");
+    }
+    const auto output = parser.value("-o") ? parser.value("-o") : parser.value("--output");
+    if (!output)
+        fail("give an output file with -o out.png");
+    checkOutput(*output, frames);
+
+    const std::string cameraText = parser.value("--camera").value_or("iso");
+    std::optional<render::Camera> preset = render::cameraPreset(cameraText);
+    std::optional<Eigen::Vector3d> orbit; // azimuth, elevation (deg), distance (m)
+    if (!preset) {
+        std::stringstream list(cameraText);
+        std::vector<double> numbers;
+        for (std::string item; std::getline(list, item, ',');)
+            numbers.push_back(parseNumber(item, "--camera"));
+        if (numbers.size() != 3 || numbers[2] <= 0 || std::abs(numbers[1]) > 90)
+            fail("--camera: '" + cameraText + "' is neither front, side, top, iso nor AZ,EL,DIST (deg, deg, m > 0)");
+        orbit = Eigen::Vector3d(numbers[0], numbers[1], numbers[2]);
+        preset = render::Camera{};
+    }
+
+    // robot and pose
+    UrdfOptions urdfOptions;
+    urdfOptions.packagePaths = parser.values("--package-path");
+    auto loaded = loadUrdfFile(input, urdfOptions);
+    if (!loaded)
+        fail(loaded.error().message());
+    const std::shared_ptr<const Model> model = loaded->model;
+    for (const Warning& warning : loaded->warnings)
+        std::cerr << "warning: " << warning.message() << "\n";
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(model->dofCount());
+    for (const std::string& assignment : assignments)
+        applyPose(*model, assignment, q);
+
+    // meshes on worker threads, each file once
+    auto cache = std::make_shared<render::MeshCache>();
+    {
+        render::MeshLoadJob job(cache, render::meshFilesOf(*model));
+        job.wait();
+    }
+    const auto visuals = render::buildRobotVisuals(model, *cache);
+    for (const Warning& warning : visuals->warnings)
+        std::cerr << "warning: " << warning.message() << "\n";
+
+    KinematicsData data(*model);
+    forwardKinematics(*model, data, q);
+    placeInWorld(*model, data, Anchor{});
+    // rest on the ground
+    const Eigen::AlignedBox3d placed = render::robotBounds(*visuals, data.linkInWorld);
+    if (!placed.isEmpty()) {
+        Anchor anchor;
+        anchor.linkInWorld.translation().z() = -placed.min().z();
+        placeInWorld(*model, data, anchor);
+    }
+
+    render::Scene scene;
+    render::RobotInstance robot;
+    robot.visuals = visuals;
+    robot.linkInWorld = data.linkInWorld;
+    scene.robots.push_back(robot);
+    const Eigen::AlignedBox3d bounds = render::robotBounds(*visuals, robot.linkInWorld);
+    scene.camera = *preset;
+    const double aspect = double(width) / height;
+    render::frameBounds(scene.camera, bounds, aspect);
+    if (orbit) {
+        scene.camera.azimuth = orbit->x();
+        scene.camera.elevation = orbit->y();
+        scene.camera.distance = orbit->z();
+        scene.camera.nearPlane = std::max(0.01, orbit->z() * 0.005);
+        scene.camera.farPlane = orbit->z() * 10 + 50;
+    }
+    scene.options.gridExtent = std::max(2.0, 1.5 * std::max(bounds.sizes().x(), bounds.sizes().y()));
+    scene.options.axisLength = std::clamp(0.2 * bounds.sizes().maxCoeff(), 0.05, 0.5);
+
+    render::OffscreenRenderer renderer;
+    if (!renderer.ok()) {
+        std::cerr << "marionette-cli render: " << renderer.error() << "\n";
+        return 1;
+    }
+    const double startAzimuth = scene.camera.azimuth;
+    for (int frame = 0; frame < frames; ++frame) {
+        scene.camera.azimuth = startAzimuth + 360.0 * frame / frames;
+        const QImage image = renderer.render(scene, width, height);
+        const std::string file = frameFile(*output, frame);
+        QImageWriter writer(QString::fromStdString(file), "png");
+        if (image.isNull() || !writer.write(image))
+            fail("-o: cannot write '" + file + "': " + writer.errorString().toStdString());
+    }
+    return 0;
+}
+
+} // namespace
+
+int runRender(const Arguments& args)
+{
+    ArgumentParser parser("marionette-cli render", usage);
+    parser.addOption("--package-path", "a package root for package:// URIs (repeatable)", "DIR");
+    parser.addOption("--pose", "JOINT=VALUE[,JOINT=VALUE...] (rad or m, or e.g. 30deg); repeatable", "JOINT=VALUE");
+    parser.addOption("--clip", "render a clip of a project (needs a project file)", "NAME");
+    parser.addOption("--frames", "the clip's frames A:B (needs --clip)", "A:B");
+    parser.addOption("--camera", "front, side, top, iso (default) or AZ,EL,DIST (deg, deg, m)", "VIEW");
+    parser.addOption("--size", "image size in pixels (default 1280x720)", "WxH");
+    parser.addOption("--turntable", "N frames orbiting the robot once", "N");
+    parser.addOption("-o", "output PNG, or a pattern such as out-%04d.png for several frames", "FILE");
+    parser.addOption("--output", "the same as -o", "FILE");
+    if (!parser.parse(args)) {
+        std::cerr << "marionette-cli render: " << parser.error() << "\n";
+        return 2;
+    }
+    if (parser.helpRequested()) {
+        std::cout << parser.helpText();
+        return 0;
+    }
+    try {
+        return render(parser);
+    } catch (const Failure& failure) {
+        std::cerr << "marionette-cli render: " << failure.message << "\n";
+        return 2;
+    }
+}
+
+} // namespace marionette::cli

@@ -1,0 +1,18 @@
+# Renderer tests: meshes and picking on the CPU, pictures through OSMesa, all headless.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Gui)
+set(CMAKE_AUTOMOC ON)
+marionette_add_test(test_meshes SOURCES test_meshes.cpp LIBS marionette_render)
+marionette_add_test(test_picking SOURCES test_picking.cpp LIBS marionette_render)
+marionette_add_test(test_render SOURCES test_render.cpp LIBS marionette_render)
+if(TARGET marionette-cli)
+  marionette_add_test(test_render_cli SOURCES test_render_cli.cpp LIBS Qt6::Gui)
+  target_compile_definitions(test_render_cli PRIVATE MARIONETTE_CLI="$<TARGET_FILE:marionette-cli>")
+  add_dependencies(test_render_cli marionette-cli)
+endif()
+marionette_add_test(test_qtcontext SOURCES test_qtcontext.cpp LIBS marionette_render)
+# the same test with a real Qt OpenGL context, on a virtual X display when there is one
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME test_qtcontext_xvfb COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_qtcontext>)
+  set_tests_properties(test_qtcontext_xvfb PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300)
+endif()
