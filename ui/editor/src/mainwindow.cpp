@@ -1,0 +1,535 @@
+#include "marionette/editor/mainwindow.hpp"
+
+#include "marionette/editor/document.hpp"
+#include "marionette/editor/panels.hpp"
+#include "marionette/editor/viewport.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QClipboard>
+#include <QCloseEvent>
+#include <QCoreApplication>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHeaderView>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QProgressBar>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTableWidget>
+#include <QToolBar>
+#include <QToolButton>
+#include <QUndoStack>
+#include <QVBoxLayout>
+
+namespace marionette::editor {
+
+namespace {
+constexpr int MaxRecentFiles = 8;
+}
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_viewport(new Viewport(this))
+{
+    setObjectName(QStringLiteral("MainWindow"));
+    setCentralWidget(m_viewport);
+    setAcceptDrops(true);
+    createDocks();
+    createActions();
+
+    m_progress = new QProgressBar(this);
+    m_progress->setRange(0, 100);
+    m_progress->setMaximumWidth(180);
+    m_progress->setFormat(tr("meshes %p%"));
+    m_progress->hide();
+    m_cancelLoad = new QToolButton(this);
+    m_cancelLoad->setText(tr("Cancel"));
+    m_cancelLoad->hide();
+    m_hoverLabel = new QLabel(this);
+    statusBar()->addPermanentWidget(m_hoverLabel);
+    statusBar()->addPermanentWidget(m_progress);
+    statusBar()->addPermanentWidget(m_cancelLoad);
+    connect(m_cancelLoad, &QToolButton::clicked, this, [this] {
+        // without its meshes the robot is still drawn, from its primitives and placeholders
+        m_viewport->setDocument(nullptr);
+        statusBar()->showMessage(tr("Mesh loading cancelled"), 5000);
+        m_progress->hide();
+        m_cancelLoad->hide();
+    });
+    connect(m_viewport, &Viewport::loadProgressChanged, this, [this](double progress) {
+        const bool loading = progress < 1.0;
+        m_progress->setVisible(loading);
+        m_cancelLoad->setVisible(loading);
+        m_progress->setValue(int(progress * 100));
+    });
+    connect(m_viewport, &Viewport::message, this, [this](const QString& text) { statusBar()->showMessage(text, 8000); });
+    connect(m_viewport, &Viewport::hoveredLinkChanged, this, [this](int link) {
+        m_hoverLabel->setText(link >= 0 && m_document ? QString::fromStdString(m_document->model().links[link].name) : QString());
+    });
+
+    QSettings settings;
+    m_packagePaths = settings.value(QStringLiteral("packagePaths")).toStringList();
+    restoreGeometry(settings.value(QStringLiteral("geometry")).toByteArray());
+    restoreState(settings.value(QStringLiteral("windowState")).toByteArray());
+    if (!settings.contains(QStringLiteral("geometry")))
+        resize(1400, 880);
+    updateRecentMenu();
+    updateTitle();
+}
+
+MainWindow::~MainWindow()
+{
+    m_viewport->setDocument(nullptr);
+}
+
+QString MainWindow::sampleProject()
+{
+    const QString name = QStringLiteral("kid_wave.marionette");
+    const QString installed = QCoreApplication::applicationDirPath() + QStringLiteral("/../share/marionette/projects/") + name;
+    if (QFileInfo::exists(installed))
+        return QFileInfo(installed).absoluteFilePath();
+    const QString source = QStringLiteral(MARIONETTE_SOURCE_DIR "/resources/projects/") + name;
+    return QFileInfo::exists(source) ? source : QString();
+}
+
+void MainWindow::setPackagePaths(const QStringList& paths)
+{
+    m_packagePaths = paths;
+    QSettings().setValue(QStringLiteral("packagePaths"), m_packagePaths);
+}
+
+void MainWindow::createDocks()
+{
+    const auto dock = [this](const QString& title, const QString& name, QWidget* widget, Qt::DockWidgetArea area) {
+        auto* d = new QDockWidget(title, this);
+        d->setObjectName(name);
+        d->setWidget(widget);
+        addDockWidget(area, d);
+        return d;
+    };
+    m_robotPanel = new RobotTreePanel(this);
+    m_taskPanel = new TaskPanel(this);
+    m_jointPanel = new JointPanel(this);
+    m_propertiesPanel = new PropertiesPanel(this);
+    m_solverPanel = new SolverPanel(this);
+    QDockWidget* robot = dock(tr("Robot"), QStringLiteral("RobotDock"), m_robotPanel, Qt::LeftDockWidgetArea);
+    QDockWidget* tasks = dock(tr("Task stack"), QStringLiteral("TaskDock"), m_taskPanel, Qt::LeftDockWidgetArea);
+    QDockWidget* joints = dock(tr("Joints"), QStringLiteral("JointDock"), m_jointPanel, Qt::RightDockWidgetArea);
+    QDockWidget* properties = dock(tr("Properties"), QStringLiteral("PropertiesDock"), m_propertiesPanel, Qt::RightDockWidgetArea);
+    QDockWidget* solver = dock(tr("Solver"), QStringLiteral("SolverDock"), m_solverPanel, Qt::RightDockWidgetArea);
+    tabifyDockWidget(properties, solver);
+    properties->raise();
+    resizeDocks({robot, tasks}, {300, 300}, Qt::Vertical);
+    resizeDocks({robot, joints}, {320, 420}, Qt::Horizontal);
+}
+
+void MainWindow::createActions()
+{
+    const auto action = [this](QMenu* menu, const QString& text, const QKeySequence& shortcut, auto&& slot) {
+        QAction* a = menu->addAction(text);
+        if (!shortcut.isEmpty())
+            a->setShortcut(shortcut);
+        connect(a, &QAction::triggered, this, slot);
+        return a;
+    };
+
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* newAction = action(file, tr("&New from URDF…"), QKeySequence::New, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("New project from a robot"), QString(), tr("URDF (*.urdf *.xml)"));
+        if (!path.isEmpty())
+            openFile(path);
+    });
+    QAction* openAction = action(file, tr("&Open…"), QKeySequence::Open, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Open"), QString(), tr("Marionette projects and robots (*.marionette *.urdf)"));
+        if (!path.isEmpty())
+            openFile(path);
+    });
+    m_recentMenu = file->addMenu(tr("Open &Recent"));
+    QAction* saveAction = action(file, tr("&Save"), QKeySequence::Save, [this] { save(); });
+    action(file, tr("Save &As…"), QKeySequence::SaveAs, [this] { saveAs(); });
+    file->addSeparator();
+    action(file, tr("Package &Paths…"), QKeySequence(), [this] {
+        const QString folder = QFileDialog::getExistingDirectory(this, tr("Add a package root for package:// URIs"));
+        if (!folder.isEmpty())
+            setPackagePaths(m_packagePaths + QStringList{folder});
+    });
+    file->addSeparator();
+    action(file, tr("&Quit"), QKeySequence::Quit, [this] { close(); });
+
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    m_undoAction = action(edit, tr("&Undo"), QKeySequence::Undo, [this] {
+        if (m_document)
+            m_document->undoStack()->undo();
+    });
+    m_redoAction = action(edit, tr("&Redo"), QKeySequence::Redo, [this] {
+        if (m_document)
+            m_document->undoStack()->redo();
+    });
+    edit->addSeparator();
+    action(edit, tr("&Copy Pose"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_C), [this] { copyPose(); });
+    action(edit, tr("&Paste Pose"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_V), [this] { pastePose(); });
+    QAction* mirrorAction = action(edit, tr("&Mirror Pose Left ↔ Right"), QKeySequence(Qt::Key_M), [this] { mirrorPose(); });
+    action(edit, tr("Mirror Mapping…"), QKeySequence(), [this] { editMirrorMapping(); });
+    action(edit, tr("Reset to &Zero Pose"), QKeySequence(Qt::CTRL | Qt::Key_0), [this] { resetPose(false); });
+    action(edit, tr("Reset to Re&st Pose"), QKeySequence(Qt::CTRL | Qt::Key_R), [this] { resetPose(true); });
+
+    m_viewMenu = menuBar()->addMenu(tr("&View"));
+    for (const auto& [label, preset, key] : {std::tuple{tr("&Front"), "front", Qt::Key_1}, std::tuple{tr("&Side"), "side", Qt::Key_3},
+                                             std::tuple{tr("&Top"), "top", Qt::Key_7}, std::tuple{tr("&Iso"), "iso", Qt::Key_5}}) {
+        const QString name = QString::fromLatin1(preset);
+        action(m_viewMenu, label, QKeySequence(key), [this, name] { m_viewport->setViewPreset(name); });
+    }
+    QAction* frameAction = action(m_viewMenu, tr("Frame &Selection"), QKeySequence(Qt::Key_F), [this] { m_viewport->frameSelection(); });
+    action(m_viewMenu, tr("Frame &All"), QKeySequence(Qt::Key_A), [this] { m_viewport->frameRobot(); });
+    m_viewMenu->addSeparator();
+    const auto toggle = [this](const QString& text, const QKeySequence& key, bool ViewportOptions::*member) {
+        QAction* a = m_viewMenu->addAction(text);
+        a->setCheckable(true);
+        a->setChecked(m_viewport->options().*member);
+        a->setShortcut(key);
+        connect(a, &QAction::toggled, this, [this, member](bool on) {
+            ViewportOptions options = m_viewport->options();
+            options.*member = on;
+            m_viewport->setOptions(options);
+        });
+    };
+    toggle(tr("&Centre of Mass and Support"), QKeySequence(Qt::Key_C), &ViewportOptions::showCenterOfMass);
+    toggle(tr("&Targets"), QKeySequence(Qt::Key_T), &ViewportOptions::showTargets);
+    toggle(tr("&Joint Axes"), QKeySequence(Qt::Key_J), &ViewportOptions::showJointAxes);
+    toggle(tr("Link &Frames"), QKeySequence(Qt::Key_L), &ViewportOptions::showLinkFrames);
+    toggle(tr("Link &Names"), QKeySequence(Qt::Key_N), &ViewportOptions::showLinkNames);
+    m_viewMenu->addSeparator();
+
+    QMenu* robot = menuBar()->addMenu(tr("&Robot"));
+    QAction* pinAction = action(robot, tr("&Pin Selected Link"), QKeySequence(Qt::Key_P), [this] {
+        if (m_document && m_document->selectedLink() >= 0)
+            m_document->pinLink(m_document->selectedLink(), PinMode::Pose);
+    });
+    action(robot, tr("Pin &Position Only"), QKeySequence(Qt::SHIFT | Qt::Key_P), [this] {
+        if (m_document && m_document->selectedLink() >= 0)
+            m_document->pinLink(m_document->selectedLink(), PinMode::Position);
+    });
+    action(robot, tr("&Unpin Selected Link"), QKeySequence(Qt::ALT | Qt::Key_P), [this] {
+        if (m_document && m_document->selectedLink() >= 0)
+            m_document->unpinLink(m_document->selectedLink());
+    });
+    action(robot, tr("Make Selected Link the &Anchor"), QKeySequence(Qt::CTRL | Qt::Key_K), [this] {
+        if (m_document && m_document->selectedLink() >= 0)
+            m_document->setAnchor(m_document->selectedLink());
+    });
+    action(robot, tr("&Remove Selected Task"), QKeySequence::Delete, [this] { m_taskPanel->removeSelected(); });
+
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    action(help, tr("&Keyboard Shortcuts"), QKeySequence::HelpContents, [this] {
+        QMessageBox::information(this, tr("Keyboard shortcuts"),
+                                 tr("<b>View</b>: drag on the background or Alt+drag to orbit, middle/right drag or Shift+drag to pan, "
+                                    "wheel or +/− to zoom, arrows to orbit; 1 front, 3 side, 7 top, 5 iso; F frame selection, A frame all.<br>"
+                                    "<b>Pose</b>: drag a link to move it, hold X, Y or Z to move along that world axis, H to stay at its height, "
+                                    "R to turn it (about the view axis, or X, Y, Z held too); "
+                                    "Esc aborts a drag; P pins the selected link, Shift+P its position only, Alt+P unpins; Ctrl+K makes it the anchor.<br>"
+                                    "<b>Edit</b>: Ctrl+Z undo, Ctrl+Shift+Z redo, M mirror, Ctrl+0 zero pose, Ctrl+R rest pose, "
+                                    "Ctrl+Shift+C / Ctrl+Shift+V copy / paste the pose.<br>"
+                                    "<b>Show</b>: C centre of mass, T targets, J joint axes, L link frames, N link names."));
+    });
+    action(help, tr("&About Marionette"), QKeySequence(), [this] {
+        QMessageBox::about(this, tr("About Marionette"),
+                           tr("<b>Marionette %1</b><br>Pose and animate robots with whole-body inverse kinematics.").arg(QCoreApplication::applicationVersion()));
+    });
+
+    QToolBar* bar = addToolBar(tr("Main"));
+    bar->setObjectName(QStringLiteral("MainToolBar"));
+    bar->addAction(newAction);
+    bar->addAction(openAction);
+    bar->addAction(saveAction);
+    bar->addSeparator();
+    bar->addAction(m_undoAction);
+    bar->addAction(m_redoAction);
+    bar->addSeparator();
+    bar->addAction(pinAction);
+    bar->addAction(mirrorAction);
+    bar->addAction(frameAction);
+}
+
+// ---- documents ----------------------------------------------------------------------------
+
+bool MainWindow::openFile(const QString& path)
+{
+    if (!confirmDiscard())
+        return false;
+    auto opened = Document::open(path, m_packagePaths);
+    if (!opened) {
+        showError(tr("Cannot open %1").arg(QFileInfo(path).fileName()), QString::fromStdString(opened.error().message()));
+        return false;
+    }
+    std::unique_ptr<Document> document = std::move(opened.value());
+    // meshes that do not resolve: offer a package root, then open again with it
+    bool unresolved = false;
+    for (const Warning& warning : document->warnings())
+        unresolved = unresolved || warning.reason.find("does not resolve") != std::string::npos;
+    if (unresolved && path.endsWith(QLatin1String(".urdf"), Qt::CaseInsensitive)) {
+        QMessageBox question(QMessageBox::Question, tr("Meshes not found"),
+                             tr("Some meshes of %1 do not resolve (package:// URIs need their package roots). "
+                                "Add a package folder?").arg(QFileInfo(path).fileName()),
+                             QMessageBox::Yes | QMessageBox::No, this);
+        question.setDetailedText(QString::fromStdString(document->warnings().front().message()));
+        if (question.exec() == QMessageBox::Yes) {
+            const QString folder = QFileDialog::getExistingDirectory(this, tr("Package root"));
+            if (!folder.isEmpty()) {
+                setPackagePaths(m_packagePaths + QStringList{folder});
+                if (auto again = Document::open(path, m_packagePaths))
+                    document = std::move(again.value());
+            }
+        }
+    }
+    if (document->robotChanges().changed)
+        statusBar()->showMessage(tr("The robot changed since the project was saved: %1").arg(QString::fromStdString(document->robotChanges().summary())), 15000);
+    setDocument(std::move(document));
+    addRecent(QFileInfo(path).absoluteFilePath());
+    return true;
+}
+
+void MainWindow::setDocument(std::unique_ptr<Document> document)
+{
+    // widgets let go of the old document before it is destroyed
+    m_viewport->setDocument(nullptr);
+    m_taskPanel->setDocument(nullptr);
+    m_jointPanel->setDocument(nullptr);
+    m_robotPanel->setDocument(nullptr);
+    m_propertiesPanel->setDocument(nullptr);
+    m_solverPanel->setDocument(nullptr);
+    m_document = std::move(document);
+    Document* current = m_document.get();
+    m_viewport->setDocument(current);
+    m_taskPanel->setDocument(current);
+    m_jointPanel->setDocument(current);
+    m_robotPanel->setDocument(current);
+    m_propertiesPanel->setDocument(current);
+    m_solverPanel->setDocument(current);
+    if (current) {
+        m_mirror = detectMirrorMap(current->model());
+        QUndoStack* undo = current->undoStack();
+        connect(undo, &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
+        connect(undo, &QUndoStack::canUndoChanged, m_undoAction, &QAction::setEnabled);
+        connect(undo, &QUndoStack::canRedoChanged, m_redoAction, &QAction::setEnabled);
+        connect(undo, &QUndoStack::undoTextChanged, this, [this](const QString& text) { m_undoAction->setText(tr("&Undo %1").arg(text)); });
+        connect(undo, &QUndoStack::redoTextChanged, this, [this](const QString& text) { m_redoAction->setText(tr("&Redo %1").arg(text)); });
+        connect(current, &Document::fileChanged, this, &MainWindow::updateTitle);
+        m_undoAction->setEnabled(undo->canUndo());
+        m_redoAction->setEnabled(undo->canRedo());
+    }
+    updateTitle();
+}
+
+bool MainWindow::save()
+{
+    if (!m_document)
+        return false;
+    if (m_document->filePath().isEmpty())
+        return saveAs();
+    if (auto error = m_document->save()) {
+        showError(tr("Cannot save"), QString::fromStdString(error->message()));
+        return false;
+    }
+    statusBar()->showMessage(tr("Saved %1").arg(m_document->filePath()), 4000);
+    return true;
+}
+
+bool MainWindow::saveAs(const QString& path)
+{
+    if (!m_document)
+        return false;
+    QString target = path;
+    if (target.isEmpty())
+        target = QFileDialog::getSaveFileName(this, tr("Save project"), m_document->filePath(), tr("Marionette projects (*.marionette)"));
+    if (target.isEmpty())
+        return false;
+    if (!target.endsWith(QLatin1String(".marionette")))
+        target += QLatin1String(".marionette");
+    if (auto error = m_document->save(target)) {
+        showError(tr("Cannot save"), QString::fromStdString(error->message()));
+        return false;
+    }
+    addRecent(m_document->filePath());
+    return true;
+}
+
+bool MainWindow::confirmDiscard()
+{
+    if (!m_document || !m_document->isModified())
+        return true;
+    const auto answer = QMessageBox::question(this, tr("Unsaved changes"), tr("Save the changes to %1?").arg(m_document->displayName()),
+                                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    if (answer == QMessageBox::Save)
+        return save();
+    return answer == QMessageBox::Discard;
+}
+
+void MainWindow::updateTitle()
+{
+    setWindowTitle(m_document ? QStringLiteral("%1[*] — Marionette").arg(m_document->displayName()) : QStringLiteral("Marionette"));
+    setWindowModified(m_document && m_document->isModified());
+}
+
+void MainWindow::showError(const QString& title, const QString& text)
+{
+    QMessageBox box(QMessageBox::Warning, title, text, QMessageBox::Ok, this);
+    box.setObjectName(QStringLiteral("errorDialog"));
+    box.exec();
+}
+
+void MainWindow::addRecent(const QString& path)
+{
+    QSettings settings;
+    QStringList recent = settings.value(QStringLiteral("recentFiles")).toStringList();
+    recent.removeAll(path);
+    recent.prepend(path);
+    while (recent.size() > MaxRecentFiles)
+        recent.removeLast();
+    settings.setValue(QStringLiteral("recentFiles"), recent);
+    updateRecentMenu();
+}
+
+void MainWindow::updateRecentMenu()
+{
+    m_recentMenu->clear();
+    const QStringList recent = QSettings().value(QStringLiteral("recentFiles")).toStringList();
+    for (const QString& path : recent)
+        m_recentMenu->addAction(QFileInfo(path).fileName(), this, [this, path] { openFile(path); })->setToolTip(path);
+    m_recentMenu->setEnabled(!recent.isEmpty());
+}
+
+// ---- posing helpers -------------------------------------------------------------------------
+
+void MainWindow::mirrorPose()
+{
+    if (m_document)
+        m_document->setPose(marionette::mirrorPose(m_document->model(), m_mirror, m_document->configuration()), tr("Mirror pose"));
+}
+
+void MainWindow::copyPose()
+{
+    if (!m_document)
+        return;
+    QJsonObject pose;
+    const Model& model = m_document->model();
+    for (int d = 0; d < model.dofCount(); ++d)
+        pose.insert(QString::fromStdString(model.joints[model.dofJoints[d]].name), m_document->configuration()[d]);
+    QApplication::clipboard()->setText(QString::fromUtf8(QJsonDocument(pose).toJson(QJsonDocument::Compact)));
+    statusBar()->showMessage(tr("Pose copied (joint values in rad or m)"), 3000);
+}
+
+void MainWindow::pastePose()
+{
+    if (!m_document)
+        return;
+    const QJsonObject pose = QJsonDocument::fromJson(QApplication::clipboard()->text().toUtf8()).object();
+    if (pose.isEmpty()) {
+        statusBar()->showMessage(tr("The clipboard holds no pose"), 3000);
+        return;
+    }
+    Eigen::VectorXd q = m_document->configuration();
+    int matched = 0;
+    for (auto it = pose.begin(); it != pose.end(); ++it) {
+        const int dof = m_document->model().findDof(it.key().toStdString());
+        if (dof >= 0 && it.value().isDouble()) {
+            q[dof] = it.value().toDouble();
+            ++matched;
+        }
+    }
+    if (matched == 0) {
+        statusBar()->showMessage(tr("No joint of the clipboard's pose belongs to this robot"), 3000);
+        return;
+    }
+    m_document->setPose(q, tr("Paste pose"));
+}
+
+void MainWindow::resetPose(bool restPose)
+{
+    if (!m_document)
+        return;
+    const Model& model = m_document->model();
+    Eigen::VectorXd q = model.clamp(Eigen::VectorXd::Zero(model.dofCount()));
+    if (restPose) {
+        for (const Task& task : m_document->stack().tasks)
+            if (task.kind == TaskKind::Posture && task.restPose.size() == model.dofCount())
+                q = task.restPose;
+    }
+    m_document->setPose(q, restPose ? tr("Reset to rest pose") : tr("Reset to zero pose"));
+}
+
+void MainWindow::editMirrorMapping()
+{
+    if (!m_document)
+        return;
+    const Model& model = m_document->model();
+    QDialog dialog(this);
+    dialog.setWindowTitle(tr("Mirror mapping"));
+    auto* layout = new QVBoxLayout(&dialog);
+    layout->addWidget(new QLabel(tr("Pairs of joints that mirror each other (left ↔ right). Edit a name to change a pair."), &dialog));
+    auto* table = new QTableWidget(&dialog);
+    const auto pairs = mirrorPairs(model, m_mirror);
+    table->setColumnCount(2);
+    table->setHorizontalHeaderLabels({tr("Joint"), tr("Mirrors")});
+    table->setRowCount(int(pairs.size()) + 4);
+    for (int row = 0; row < int(pairs.size()); ++row) {
+        table->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(pairs[row].first)));
+        table->setItem(row, 1, new QTableWidgetItem(QString::fromStdString(pairs[row].second)));
+    }
+    table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    layout->addWidget(table);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+    connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+    layout->addWidget(buttons);
+    dialog.resize(480, 420);
+    if (dialog.exec() != QDialog::Accepted)
+        return;
+    std::vector<std::pair<std::string, std::string>> edited;
+    for (int row = 0; row < table->rowCount(); ++row) {
+        const QTableWidgetItem* a = table->item(row, 0);
+        const QTableWidgetItem* b = table->item(row, 1);
+        if (a && b && !a->text().isEmpty() && !b->text().isEmpty())
+            edited.emplace_back(a->text().toStdString(), b->text().toStdString());
+    }
+    m_mirror = mirrorMapFromPairs(model, edited);
+}
+
+// ---- window events --------------------------------------------------------------------------
+
+void MainWindow::closeEvent(QCloseEvent* event)
+{
+    if (!confirmDiscard()) {
+        event->ignore();
+        return;
+    }
+    QSettings settings;
+    settings.setValue(QStringLiteral("geometry"), saveGeometry());
+    settings.setValue(QStringLiteral("windowState"), saveState());
+    event->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event)
+{
+    if (event->mimeData()->hasUrls())
+        event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event)
+{
+    const QList<QUrl> urls = event->mimeData()->urls();
+    if (!urls.isEmpty() && urls.first().isLocalFile()) {
+        event->acceptProposedAction();
+        const QString path = urls.first().toLocalFile();
+        QMetaObject::invokeMethod(this, [this, path] { openFile(path); }, Qt::QueuedConnection);
+    }
+}
+
+} // namespace marionette::editor
