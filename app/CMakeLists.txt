@@ -4,6 +4,10 @@ add_executable(marionette-cli
   cli/main.cpp
   cli/arguments.cpp
   cli/info.cpp
+  cli/solve.cpp
+  cli/bake.cpp
+  cli/check.cpp
+  cli/ik.cpp
 )
 target_include_directories(marionette-cli PRIVATE cli)
 target_link_libraries(marionette-cli PRIVATE marionette_engine nlohmann_json::nlohmann_json)
@@ -16,3 +20,12 @@ if(TARGET marionette_render)
   target_compile_definitions(marionette-cli PRIVATE MARIONETTE_HAVE_RENDER)
 endif()
 install(TARGETS marionette-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# the editor needs the ui libraries
+if(TARGET marionette_editor)
+  add_executable(marionette editor/main.cpp)
+  target_link_libraries(marionette PRIVATE marionette_editor)
+  target_compile_definitions(marionette PRIVATE MARIONETTE_VERSION="${MARIONETTE_VERSION}")
+  marionette_warnings(marionette)
+  install(TARGETS marionette RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

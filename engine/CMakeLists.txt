@@ -1,6 +1,7 @@
 # The engine: robot model, kinematics, inverse kinematics and motion. Eigen and urdfdom, no Qt.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
@@ -9,10 +10,22 @@ add_library(marionette_engine STATIC
   src/model.cpp
   src/urdf.cpp
   src/kinematics.cpp
+  src/posing.cpp
+  src/tasks.cpp
+  src/solver.cpp
+  src/stack_json.cpp
+  src/chain_ik.cpp
+  src/sha256.cpp
+  src/atomic_file.cpp
+  src/motion.cpp
+  src/project.cpp
+  src/bake.cpp
+  src/feasibility.cpp
+  src/trajectory_io.cpp
 )
 target_include_directories(marionette_engine PUBLIC include)
 target_link_libraries(marionette_engine
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 PkgConfig::CONSOLE_BRIDGE)
 set_target_properties(marionette_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 marionette_warnings(marionette_engine)

@@ -10,6 +10,10 @@ namespace marionette::cli {
 using Arguments = std::vector<std::string>;
 
 int runInfo(const Arguments& args);
+int runSolve(const Arguments& args);
+int runBake(const Arguments& args);
+int runCheck(const Arguments& args);
+int runIk(const Arguments& args);
 int runRender(const Arguments& args); // needs MARIONETTE_HAVE_RENDER
 
 } // namespace marionette::cli

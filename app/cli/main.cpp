@@ -21,6 +21,10 @@ const std::vector<Command>& commands()
     using namespace marionette::cli;
     static const std::vector<Command> table = {
         {"info", "print a robot's links, joints, limits, mass and centre of mass", runInfo},
+        {"solve", "solve a whole-body task stack and print the configuration and report", runSolve},
+        {"bake", "sample a clip of a motion project into a trajectory file", runBake},
+        {"check", "check that a motion project's clips are feasible for the robot", runCheck},
+        {"ik", "batch pose inverse kinematics for one chain, JSON lines on stdin and stdout", runIk},
 #ifdef MARIONETTE_HAVE_RENDER
         {"render", "render a robot at a pose into PNG files, headless", runRender},
 #endif
