@@ -1,5 +1,6 @@
 // marionette-cli info, run as a user runs it: exit codes, the JSON keys, messages on stderr.
 
+#include "clirunner.hpp"
 #include "testsupport.hpp"
 
 #include <QJsonArray>
@@ -25,19 +26,9 @@ private slots:
 
 namespace {
 
-struct Run {
-    int exitCode = -1;
-    QByteArray out;
-    QByteArray err;
-};
+using Run = marionette::test::CliRun;
 
-Run cli(const QStringList& arguments)
-{
-    QProcess process;
-    process.start(QStringLiteral(MARIONETTE_CLI), arguments);
-    process.waitForFinished(60000);
-    return Run{process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1, process.readAllStandardOutput(), process.readAllStandardError()};
-}
+Run cli(const QStringList& arguments) { return marionette::test::runCli(arguments); }
 
 } // namespace
 

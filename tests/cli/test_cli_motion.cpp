@@ -1,6 +1,7 @@
 // marionette-cli bake and check, run as a user runs them: formats by extension, summaries,
 // exit codes (0 feasible, 1 not, 2 bad input) and the timing fix.
 
+#include "clirunner.hpp"
 #include "testsupport.hpp"
 
 #include <QJsonArray>
@@ -27,19 +28,9 @@ private slots:
 
 namespace {
 
-struct Run {
-    int exitCode = -1;
-    QByteArray out;
-    QByteArray err;
-};
+using Run = marionette::test::CliRun;
 
-Run cli(const QStringList& arguments)
-{
-    QProcess process;
-    process.start(QStringLiteral(MARIONETTE_CLI), arguments);
-    process.waitForFinished(120000);
-    return Run{process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1, process.readAllStandardOutput(), process.readAllStandardError()};
-}
+Run cli(const QStringList& arguments) { return marionette::test::runCli(arguments); }
 
 QString sample(const char* name) { return test::robotsDir() + "/../resources/projects/" + name; }
 

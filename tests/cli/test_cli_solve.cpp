@@ -1,6 +1,7 @@
 // marionette-cli solve, run as a user runs it: the configuration and report, exit codes, and
 // messages that name the file and the place.
 
+#include "clirunner.hpp"
 #include "testsupport.hpp"
 
 #include <QJsonArray>
@@ -26,19 +27,9 @@ private slots:
 
 namespace {
 
-struct Run {
-    int exitCode = -1;
-    QByteArray out;
-    QByteArray err;
-};
+using Run = marionette::test::CliRun;
 
-Run cli(const QStringList& arguments)
-{
-    QProcess process;
-    process.start(QStringLiteral(MARIONETTE_CLI), arguments);
-    process.waitForFinished(60000);
-    return Run{process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1, process.readAllStandardOutput(), process.readAllStandardError()};
-}
+Run cli(const QStringList& arguments) { return marionette::test::runCli(arguments); }
 
 QString robot(const char* relative) { return test::robotsDir() + "/" + relative; }
 QString stack(const char* name) { return QStringLiteral(MARIONETTE_TEST_DATA_DIR "/stacks/") + name; }
