@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <sstream>
 
 namespace marionette::cli {
@@ -70,6 +71,23 @@ bool ArgumentParser::parse(const std::vector<std::string>& args)
         }
     }
     return true;
+}
+
+std::optional<int> ArgumentParser::parseCommand(const std::vector<std::string>& args, std::size_t positionals, const std::string& expected)
+{
+    if (!parse(args)) {
+        std::cerr << m_command << ": " << m_error << "\n";
+        return 2;
+    }
+    if (m_help) {
+        std::cout << helpText();
+        return 0;
+    }
+    if (m_positionals.size() != positionals) {
+        std::cerr << m_command << ": expected " << expected << ", got " << m_positionals.size() << " arguments\n" << helpText();
+        return 2;
+    }
+    return std::nullopt;
 }
 
 std::string ArgumentParser::helpText() const

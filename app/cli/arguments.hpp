@@ -20,6 +20,10 @@ public:
 
     // Parses; on failure returns false and error() says why. --help sets helpRequested().
     bool parse(const std::vector<std::string>& args);
+    // The first step of every command: parses, prints the help or the error, and checks that
+    // there are `positionals` positional arguments (`expected` names them). Returns the exit
+    // code when the command is done (0 after --help, 2 on bad arguments), nullopt to go on.
+    std::optional<int> parseCommand(const std::vector<std::string>& args, std::size_t positionals, const std::string& expected);
 
     bool helpRequested() const { return m_help; }
     const std::string& error() const { return m_error; }

@@ -39,18 +39,8 @@ int runBake(const Arguments& args)
     parser.addOption("--rate", "samples per second (default: the project's export rate, usually 100)", "HZ");
     parser.addOption("-o", "the output file; its extension picks the format", "OUT");
     addProjectOptions(parser);
-    if (!parser.parse(args)) {
-        std::cerr << command << ": " << parser.error() << "\n";
-        return 2;
-    }
-    if (parser.helpRequested()) {
-        std::cout << parser.helpText();
-        return 0;
-    }
-    if (parser.positionals().size() != 1) {
-        std::cerr << command << ": expected one project file, got " << parser.positionals().size() << "\n" << parser.helpText();
-        return 2;
-    }
+    if (const auto done = parser.parseCommand(args, 1, "one project file"))
+        return *done;
     const auto out = parser.value("-o");
     if (!out) {
         std::cerr << command << ": -o OUT is required\n";

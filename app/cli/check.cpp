@@ -31,18 +31,8 @@ int runCheck(const Arguments& args)
     parser.addOption("-o", "with --fix-timing: save the fixed project here", "FIXED");
     parser.addFlag("--json", "print one JSON object instead of text");
     addProjectOptions(parser);
-    if (!parser.parse(args)) {
-        std::cerr << command << ": " << parser.error() << "\n";
-        return 2;
-    }
-    if (parser.helpRequested()) {
-        std::cout << parser.helpText();
-        return 0;
-    }
-    if (parser.positionals().size() != 1) {
-        std::cerr << command << ": expected one project file, got " << parser.positionals().size() << "\n" << parser.helpText();
-        return 2;
-    }
+    if (const auto done = parser.parseCommand(args, 1, "one project file"))
+        return *done;
     if (parser.has("-o") && !parser.has("--fix-timing")) {
         std::cerr << command << ": -o only makes sense with --fix-timing\n";
         return 2;

@@ -285,14 +285,8 @@ int runIk(const Arguments& args)
         std::cerr << "marionette-cli ik: " << message << "\n";
         return 2;
     };
-    if (!parser.parse(args))
-        return fail(parser.error());
-    if (parser.helpRequested()) {
-        std::cout << parser.helpText();
-        return 0;
-    }
-    if (parser.positionals().size() != 1)
-        return fail("expected one URDF file, got " + std::to_string(parser.positionals().size()) + "\n" + parser.helpText());
+    if (const auto done = parser.parseCommand(args, 1, "one URDF file"))
+        return *done;
     if (!parser.value("--base") || !parser.value("--tip"))
         return fail("--base LINK and --tip LINK are required");
 

@@ -76,18 +76,8 @@ int runInfo(const Arguments& args)
                                                  "zero pose (m, in the root link's frame) and the meshes that do not resolve.");
     parser.addOption("--package-path", "a package root for package:// URIs (repeatable)", "DIR");
     parser.addFlag("--json", "print one JSON object instead of text");
-    if (!parser.parse(args)) {
-        std::cerr << "marionette-cli info: " << parser.error() << "\n";
-        return 2;
-    }
-    if (parser.helpRequested()) {
-        std::cout << parser.helpText();
-        return 0;
-    }
-    if (parser.positionals().size() != 1) {
-        std::cerr << "marionette-cli info: expected one URDF file, got " << parser.positionals().size() << "\n" << parser.helpText();
-        return 2;
-    }
+    if (const auto done = parser.parseCommand(args, 1, "one URDF file"))
+        return *done;
 
     UrdfOptions options;
     options.packagePaths = parser.values("--package-path");

@@ -22,17 +22,10 @@ namespace {
 // POSE.json: {"joint name": value, ...} in rad or m; joints left out start at 0
 Result<Eigen::VectorXd> readPose(const Model& model, const std::string& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return Error{path, "", "cannot open the file"};
-    nlohmann::json json;
-    try {
-        json = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& error) {
-        return Error{path, "byte " + std::to_string(error.byte), std::string("invalid JSON: ") + error.what()};
-    } catch (const nlohmann::json::exception& error) {
-        return Error{path, "", std::string("invalid JSON: ") + error.what()};
-    }
+    auto read = readJsonFile(path);
+    if (!read)
+        return read.error();
+    const nlohmann::json& json = read.value();
     if (!json.is_object())
         return Error{path, "", "expected {\"joint name\": value, ...}"};
     Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dofCount());
@@ -68,19 +61,8 @@ int runSolve(const Arguments& args)
     parser.addOption("--from", "start configuration, {\"joint name\": value, ...}", "POSE.json");
     parser.addOption("--package-path", "a package root for package:// URIs (repeatable)", "DIR");
     parser.addFlag("--json", "print one JSON object instead of text");
-    if (!parser.parse(args)) {
-        std::cerr << "marionette-cli solve: " << parser.error() << "\n";
-        return 2;
-    }
-    if (parser.helpRequested()) {
-        std::cout << parser.helpText();
-        return 0;
-    }
-    if (parser.positionals().size() != 2) {
-        std::cerr << "marionette-cli solve: expected ROBOT.urdf and STACK.json, got " << parser.positionals().size() << " arguments\n"
-                  << parser.helpText();
-        return 2;
-    }
+    if (const auto done = parser.parseCommand(args, 2, "ROBOT.urdf and STACK.json"))
+        return *done;
     UrdfOptions urdfOptions;
     urdfOptions.packagePaths = parser.values("--package-path");
     const auto loaded = loadUrdfFile(parser.positionals()[0], urdfOptions);

@@ -570,20 +570,26 @@ Result<StackDocument> stackFromJson(const Model& model, const nlohmann::json& js
     return document;
 }
 
-Result<StackDocument> readStackFile(const Model& model, const std::string& path)
+Result<nlohmann::json> readJsonFile(const std::string& path)
 {
     std::ifstream in(path, std::ios::binary);
     if (!in)
         return Error{path, "", "cannot open the file"};
-    nlohmann::json json;
     try {
-        json = nlohmann::json::parse(in);
+        return nlohmann::json::parse(in);
     } catch (const nlohmann::json::parse_error& error) {
         return Error{path, "byte " + std::to_string(error.byte), std::string("invalid JSON: ") + error.what()};
     } catch (const nlohmann::json::exception& error) { // e.g. a number too large for a double
         return Error{path, "", std::string("invalid JSON: ") + error.what()};
     }
-    return stackFromJson(model, json, path);
+}
+
+Result<StackDocument> readStackFile(const Model& model, const std::string& path)
+{
+    auto json = readJsonFile(path);
+    if (!json)
+        return json.error();
+    return stackFromJson(model, json.value(), path);
 }
 
 } // namespace marionette

@@ -18,6 +18,9 @@ struct StackDocument {
     SolverOptions options; // locked joints, joint weights, soft limits, tolerance, budgets
 };
 
+// The JSON document in a file; the error names the file and, for bad JSON, the byte.
+Result<nlohmann::json> readJsonFile(const std::string& path);
+
 // Writes {"tasks": [...], "solver": {...}} with names, never indices.
 nlohmann::json stackToJson(const Model& model, const StackDocument& document);
 
