@@ -22,6 +22,7 @@ add_library(marionette_engine STATIC
   src/bake.cpp
   src/feasibility.cpp
   src/trajectory_io.cpp
+  src/export.cpp
 )
 target_include_directories(marionette_engine PUBLIC include)
 target_link_libraries(marionette_engine

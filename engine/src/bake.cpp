@@ -75,6 +75,11 @@ bool inTaskSpace(const Clip& clip, const SegmentPosition& where)
 
 } // namespace
 
+bool solvedAt(const Clip& clip, double time)
+{
+    return !clip.keyframes.empty() && inTaskSpace(clip, locate(clip, time));
+}
+
 Result<BakedClip> bakeClip(const Project& project, const Model& model, const Clip& clip, const SolveFunction& solve, const BakeOptions& options)
 {
     const double rate = options.rate > 0.0 ? options.rate : project.exports.rate;
@@ -94,6 +99,8 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
         return Error{"", "anchor", "the robot has no link '" + project.anchorLink + "'"};
     if (needsSolver(clip) && !solve)
         return Error{"", what, "has task-space segments but no solver was given"};
+    if (std::isnan(options.startTime) || std::isnan(options.endTime) || options.endTime < options.startTime)
+        return Error{"", what, "the time range to bake must run forward (from " + formatTime(options.startTime) + " to " + formatTime(options.endTime) + ")"};
 
     const int frames = frameCountOf(clip, rate);
     const int dofs = model.dofCount();
@@ -165,6 +172,8 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
         }
         if (options.progress)
             options.progress(i + 1, frames);
+        if (options.cancelled && options.cancelled())
+            return Error{"", what, "baking was cancelled at " + formatTime(baked.time(i))};
     }
 
     // solved frames: velocities and accelerations by central differences of the positions
@@ -187,7 +196,29 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
             baked.velocities.col(i) = (next - previous) / (2 * dt);
         baked.accelerations.col(i) = (next - 2 * current + previous) / (dt * dt);
     }
+    if (options.startTime > 0.0 || options.endTime < baked.duration()) {
+        // the frames inside the range, by their index on the clip's frame grid
+        const int first = std::max(0, static_cast<int>(std::ceil(options.startTime * rate - 1e-9)));
+        const int last = std::min(frames - 1, static_cast<int>(std::floor(std::min(options.endTime, 1e9) * rate + 1e-9)));
+        if (first > last)
+            return Error{"", what, "no frame lies between " + formatTime(options.startTime) + " and " + formatTime(options.endTime) +
+                                       " (the clip plays for " + formatTime(baked.duration()) + ")"};
+        return cropFrames(baked, first, last);
+    }
     return baked;
+}
+
+BakedClip cropFrames(const BakedClip& baked, int first, int last)
+{
+    BakedClip cropped = baked;
+    const int count = last - first + 1;
+    cropped.positions = baked.positions.middleCols(first, count);
+    cropped.velocities = baked.velocities.middleCols(first, count);
+    cropped.accelerations = baked.accelerations.middleCols(first, count);
+    cropped.residuals = baked.residuals.middleCols(first, count);
+    cropped.spaces.assign(baked.spaces.begin() + first, baked.spaces.begin() + last + 1);
+    cropped.loop = baked.loop && first == 0 && last == baked.frameCount() - 1;
+    return cropped;
 }
 
 } // namespace marionette

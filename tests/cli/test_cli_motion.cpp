@@ -19,6 +19,7 @@ class TestCliMotion : public QObject {
 private slots:
     void bakeWritesEachFormat_data();
     void bakeWritesEachFormat();
+    void bakeKeepsATimeRange();
     void checkPassesTheSamples();
     void checkJson();
     void tooFastFailsThenFixTimingPasses();
@@ -89,6 +90,33 @@ void TestCliMotion::bakeWritesEachFormat()
     }
 }
 
+void TestCliMotion::bakeKeepsATimeRange()
+{
+    QTemporaryDir dir;
+    const Run whole = cli({"bake", sample("kid_squat.marionette"), "--rate", "50", "-o", dir.filePath("whole.csv")});
+    QVERIFY2(whole.exitCode == 0, whole.err.constData());
+    const Run part = cli({"bake", sample("kid_squat.marionette"), "--rate", "50", "--from", "1", "--to", "2.5", "-o", dir.filePath("part.csv")});
+    QVERIFY2(part.exitCode == 0, part.err.constData());
+    QVERIFY2(QString::fromUtf8(part.out).contains("76 frames, 1.5 s at 50 Hz"), part.out.constData());
+    const auto rows = [&](const char* name) {
+        QFile file(dir.filePath(name));
+        file.open(QIODevice::ReadOnly);
+        return QString::fromUtf8(file.readAll()).split('\n', Qt::SkipEmptyParts);
+    };
+    const QStringList all = rows("whole.csv"), kept = rows("part.csv");
+    QCOMPARE(kept.size(), 1 + 76);
+    // the kept frames are frames 50 … 125 of the whole clip, timed from 0
+    for (int i = 1; i < kept.size(); ++i) {
+        const QStringList a = kept[i].split(','), b = all[i + 50].split(',');
+        QVERIFY(std::abs(a[0].toDouble() - (i - 1) / 50.0) < 1e-9);
+        QCOMPARE(a.mid(1), b.mid(1));
+    }
+    const Run empty = cli({"bake", sample("kid_squat.marionette"), "--from", "7", "--to", "8", "-o", dir.filePath("none.csv")});
+    QCOMPARE(empty.exitCode, 2);
+    QVERIFY2(QString::fromUtf8(empty.err).contains("no frame lies between 7 s and 8 s"), empty.err.constData());
+    QVERIFY(!QFile::exists(dir.filePath("none.csv")));
+}
+
 void TestCliMotion::checkPassesTheSamples()
 {
     for (const char* name : {"kid_wave.marionette", "kid_squat.marionette", "kid_kick.marionette", "arm7_square.marionette"}) {
@@ -149,6 +177,7 @@ void TestCliMotion::badInputExitsTwo_data()
     QTest::newRow("bake without output") << QStringList{"bake", squat} << "-o OUT is required";
     QTest::newRow("bake to an unknown format") << QStringList{"bake", squat, "-o", "/tmp/x.txt"} << "unknown trajectory format";
     QTest::newRow("bad rate") << QStringList{"bake", squat, "--rate", "fast", "-o", "/tmp/x.csv"} << "is not a finite number";
+    QTest::newRow("backward range") << QStringList{"bake", squat, "--from", "3", "--to", "1", "-o", "/tmp/x.csv"} << "must run forward";
     QTest::newRow("bad rename") << QStringList{"check", squat, "--rename", "l_knee"} << "--rename expects OLD=NEW";
     QTest::newRow("-o without --fix-timing") << QStringList{"check", squat, "-o", "/tmp/x.marionette"} << "only makes sense with --fix-timing";
 }

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,13 @@ struct BakeOptions {
     double rate = 0.0; // Hz; 0 takes the project's export rate
     // called after each frame with (frames done, frames in all); may be empty
     std::function<void(int, int)> progress;
+    // asked after each frame; when it answers true the bake stops with an error saying so
+    std::function<bool()> cancelled;
+    // The playback time range kept, s: the whole clip is baked (so derivatives at the range's ends
+    // are those of the clip), then frames outside [startTime, endTime] are dropped and the kept
+    // ones are timed from 0.
+    double startTime = 0.0;
+    double endTime = std::numeric_limits<double>::infinity();
 };
 
 struct BakedClip {
@@ -60,12 +68,20 @@ struct BakedClip {
 };
 
 // Bakes `clip` of `project` for `model`. `solve` may be empty when every segment is in joint space.
-// Fails on a clip without keyframes, a rate that is not positive and finite, a solver error.
+// Fails on a clip without keyframes, a rate that is not positive and finite, a range that keeps no
+// frame, a solver error, or when cancelled.
 Result<BakedClip> bakeClip(const Project& project, const Model& model, const Clip& clip, const SolveFunction& solve,
                            const BakeOptions& options = {});
 
+// Frames `first` to `last` (inclusive) of a baked clip, timed from 0.
+BakedClip cropFrames(const BakedClip& baked, int first, int last);
+
 // Number of frames a clip bakes to at `rate`: every 1/rate s of playback, both ends included.
 int frameCountOf(const Clip& clip, double rate);
+
+// Whether the frame at clip time `time` is solved (its segment, or a segment ending at the key it
+// sits on, is in task space) rather than interpolated in joint space.
+bool solvedAt(const Clip& clip, double time);
 
 // Whether a clip needs the solver (some segment is in task space).
 bool needsSolver(const Clip& clip);
