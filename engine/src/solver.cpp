@@ -7,15 +7,18 @@
 //     Δq = N³ (J N)† e (eq. 5.6, 5.7, 5.9), (J N)† through the SVD of J N (eq. 3.24) with
 //       Levenberg–Marquardt damping per singular direction, λᵢ = ½ (uᵢᵀe)² + λ₀ (Sugihara 2011,
 //       applied direction by direction): a step never exceeds 1/√2 along any direction and an
-//       unreachable component damps itself without slowing the reachable ones;
+//       unreachable component damps itself without slowing the reachable ones; a level with more
+//       rows than the nullspace has dimensions (the rest pose) takes that SVD in an orthonormal
+//       basis F of the nullspace, J N = (J F) Fᵀ, unless the levels above are nearly singular;
 //     joints that would leave their limits are moved onto the limit and locked for the rest of
 //       the level; the level is re-solved with the free joints, which also take over the error
 //       the clamped joints leave behind, in this level and in the levels above (listing 7.2);
-//     step-size control: the step (halved when needed) is accepted only if this level's residual
-//       falls by a fraction of what its linear model promises (Armijo) and no level above grows
-//       by more than 1e-10 over its value after its own step (lexicographic acceptance); when the
-//       second-order drift of a large step breaks the levels above, a stacked Gauss–Newton step
-//       of those levels is applied at the trial point first (restoration);
+//     step-size control: the step (halved when needed) is accepted only if no level above grows
+//       by more than 1e-10 over its value after its own step and either this level's residual
+//       falls by a fraction of what its linear model promises (Armijo) or a level above at least
+//       halved its residual (lexicographic acceptance); when the second-order drift of a large
+//       step breaks the levels above, a stacked Gauss–Newton step of those levels is applied at
+//       the trial point first (restoration);
 //     a level converging linearly (a non-zero residual on a curved nullspace) is first offered
 //       the extrapolated step α = 1 / (1 − ρ), ρ the signed ratio of its last two steps.
 // Stops when every task is within tolerance, when no level's extrapolated distance to its optimum
@@ -26,6 +29,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cassert>
 #include <chrono>
@@ -53,6 +57,7 @@ constexpr double kPrioritySlack = 1e-10;    // growth a lower level may cause in
 constexpr int kHalvings = 10;               // step-size control: α down to 2⁻¹⁰
 constexpr int kRestorationSweeps = 2;
 constexpr double kNoiseFloor = 1e-12;       // a residual this small is rounding: no step is tried
+constexpr double kGramRounding = 1e-13;     // σ² this far below the largest is rounding of the Gram matrix
 
 
 Error taskError(const Task& task, const std::string& reason)
@@ -166,6 +171,15 @@ struct Solver::Workspace {
         Eigen::LLT<Eigen::MatrixXd> llt;
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
         Eigen::VectorXd eprime, y, z, u, comp, compSolved, tmp;
+        // the free subspace, used when it has fewer dimensions than the level has rows
+        int nullity = 0;              // n − m when the level is solved in the nullspace basis, else 0
+        Eigen::HouseholderQR<Eigen::MatrixXd> qr; // Ĵᵀ = Q R; Q's last `nullity` columns span the nullspace
+        Eigen::MatrixXd linv;         // L⁻¹ of ĴĴᵀ + εI = L Lᵀ: bounds the damped projector's residue
+        Eigen::MatrixXd basis;        // F (n × nullity): orthonormal basis of the nullspace of Ĵ
+        Eigen::MatrixXd af;           // J F (r × nullity)
+        Eigen::MatrixXd hf;           // (J F)ᵀ J F (nullity × nullity)
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigFree;
+        Eigen::VectorXd tf, cf, work; // nullity
 
         void allocate(int m, int r, int n)
         {
@@ -181,6 +195,17 @@ struct Solver::Workspace {
             for (auto* vec : {&comp, &compSolved, &tmp})
                 vec->resize(m);
             lastStep = Eigen::VectorXd::Zero(n);
+            nullity = m > 0 && n - m > 0 && n - m < r ? n - m : 0;
+            if (nullity > 0) {
+                qr = Eigen::HouseholderQR<Eigen::MatrixXd>(n, m);
+                linv.resize(m, m);
+                basis.resize(n, nullity);
+                af.resize(r, nullity);
+                hf.resize(nullity, nullity);
+                eigFree = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(nullity);
+                for (auto* vec : {&tf, &cf, &work})
+                    vec->resize(nullity);
+            }
         }
     };
 
@@ -199,7 +224,9 @@ struct Solver::Workspace {
     void evaluate(const Model& model, const Eigen::VectorXd& config, int lastGroup);
     void jacobians(const Model& model, int lastGroup);
     bool levelStep(int k, const Eigen::VectorXd& config, Eigen::VectorXd& step);
+    bool freeSubspace(Group& g, const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& jk);
     bool higherLevelsWorse(int k) const;
+    bool higherLevelImproved(int k) const;
     void restore(const Model& model, int k, int lastGroup);
     void clampInto(Eigen::VectorXd& config) const { config = config.cwiseMax(lower).cwiseMin(upper); }
 };
@@ -244,6 +271,17 @@ bool Solver::Workspace::higherLevelsWorse(int k) const
     return false;
 }
 
+// Whether the restoration took a level above k well past its own step (at least halving its
+// residual): a trial that leaves no level above worse is then lexicographically better even when
+// level k itself loses.
+bool Solver::Workspace::higherLevelImproved(int k) const
+{
+    for (int j = 0; j < k; ++j)
+        if (groups[j].residual < groups[j].ref - kPrioritySlack && groups[j].residual <= 0.5 * groups[j].ref)
+            return true;
+    return false;
+}
+
 // Restoration after a trial step of level k: Gauss–Newton steps of all levels above stacked,
 // (Ĵᵀ(ĴĴᵀ + λI)⁻¹ ê with λ = ½‖ê‖² + ε), joints at their limits held, until none is worse
 // than after its own step. Second-order drift is small, so one or two steps suffice.
@@ -269,6 +307,30 @@ void Solver::Workspace::restore(const Model& model, int k, int lastGroup)
     }
 }
 
+// The orthonormal basis F (n × (n − m)) of the nullspace of the stacked Jacobian Ĵ (m × n) of the
+// levels above, from the Householder QR Ĵᵀ = Q R: F is Q's last n − m columns, and
+// Qᵀ N Q = diag(ε (R Rᵀ + εI)⁻¹, I), so J N = (J F) Fᵀ + J Q₁ ε (R Rᵀ + εI)⁻¹ Q₁ᵀ (eq. 5.10).
+// Returns false when the second term's singular values may reach the base damping λ₀ (levels
+// above nearly singular): the level is then decomposed whole. Needs g.llt of ĴĴᵀ + εI.
+bool Solver::Workspace::freeSubspace(Group& g, const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& jk)
+{
+    const int m = int(c.rows());
+    // ‖ε (R Rᵀ + εI)⁻¹‖₂ = ε ‖(ĴĴᵀ + εI)⁻¹‖₂ ≤ ε ‖L⁻¹‖²_F
+    g.linv.setIdentity();
+    g.llt.matrixL().solveInPlace(g.linv);
+    const double residue = kNullspaceDamping * g.linv.squaredNorm();
+    if (!(residue * residue * jk.squaredNorm() <= kBaseDamping))
+        return false;
+    g.qr.compute(c.transpose());
+    // F = Q [0; I], the reflectors applied last to first
+    g.basis.setZero();
+    g.basis.bottomRows(g.nullity).setIdentity();
+    const auto& reflectors = g.qr.matrixQR();
+    for (int i = m - 1; i >= 0; --i)
+        g.basis.bottomRows(n - i).applyHouseholderOnTheLeft(reflectors.col(i).tail(n - i - 1), g.qr.hCoeffs()[i], g.work.data());
+    return true;
+}
+
 // The step of level k at `config` (errors and Jacobians of the levels 0..k evaluated there), in
 // the nullspace of the levels above, inside the joint limits. Returns whether joints were clamped.
 bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::VectorXd& step)
@@ -288,16 +350,20 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
         if (clamped)
             g.eprime.noalias() -= jraw.middleRows(m, r) * d; // the clamped joints' share of this level
         xh.setZero();
+        bool reduced = false;
         if (m > 0) {
             // eq. 5.10: the damped nullspace of the stacked Jacobian of all levels above
             g.gram.noalias() = c * c.transpose();
             g.gram.diagonal().array() += kNullspaceDamping;
             g.llt.compute(g.gram);
-            // J N = J − (J Ĵᵀ)(ĴĴᵀ + εI)⁻¹ Ĵ
-            g.jkct.noalias() = jk * c.transpose();
-            g.gbt = g.llt.solve(g.jkct.transpose());
-            g.a = jk;
-            g.a.noalias() -= g.gbt.transpose() * c;
+            reduced = g.nullity > 0 && freeSubspace(g, c, jk);
+            if (!reduced) {
+                // J N = J − (J Ĵᵀ)(ĴĴᵀ + εI)⁻¹ Ĵ
+                g.jkct.noalias() = jk * c.transpose();
+                g.gbt = g.llt.solve(g.jkct.transpose());
+                g.a = jk;
+                g.a.noalias() -= g.gbt.transpose() * c;
+            }
             if (clamped) {
                 // the free joints undo what the clamped joints' motion does to the levels above
                 g.comp.noalias() = jraw.topRows(m) * d;
@@ -309,27 +375,54 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
         } else {
             g.a = jk;
         }
-        // eq. 3.24: (J N)† = V Σ† Uᵀ with the SVD read from (J N)(J N)ᵀ = U Σ² Uᵀ
-        g.h.noalias() = g.a * g.a.transpose();
-        g.eig.compute(g.h);
-        const auto& u = g.eig.eigenvectors();
-        const auto& s2 = g.eig.eigenvalues();
-        g.y.noalias() = u.transpose() * g.eprime;
         g.trace = 0.0;
         g.rank = 0;
         g.predicted = 0.0;
-        for (int i = 0; i < r; ++i) {
-            const double sigma2 = std::max(s2[i], 0.0);
-            // Levenberg–Marquardt damping per singular direction (Sugihara 2011)
-            const double lambda = 0.5 * g.y[i] * g.y[i] + kBaseDamping;
-            g.z[i] = g.y[i] / (sigma2 + lambda);
-            g.trace += sigma2 / (sigma2 + lambda); // section 3.4: trace of the damped range projector
-            g.rank += sigma2 > kBaseDamping ? 1 : 0;
-            g.predicted += sigma2 * g.z[i] * sigma2 * g.z[i];
+        if (reduced) {
+            // eq. 3.24 in the free subspace: J N = (J F) Fᵀ, its SVD from (J F)ᵀ(J F) = V Σ² Vᵀ
+            g.af.noalias() = jk * g.basis;
+            g.hf.noalias() = g.af.transpose() * g.af;
+            g.eigFree.compute(g.hf);
+            const auto& vf = g.eigFree.eigenvectors();
+            const auto& s2 = g.eigFree.eigenvalues();
+            g.cf.noalias() = g.af.transpose() * g.eprime;
+            g.tf.noalias() = vf.transpose() * g.cf; // σᵢ (uᵢᵀe): defined without dividing by σᵢ
+            const double floor = kGramRounding * std::max(s2[g.nullity - 1], 0.0);
+            for (int i = 0; i < g.nullity; ++i) {
+                const double sigma2 = std::max(s2[i], 0.0);
+                g.cf[i] = 0.0;
+                if (sigma2 <= floor)
+                    continue; // a direction J does not see: uᵢ is undefined and the step along it 0
+                // Levenberg–Marquardt damping per singular direction (Sugihara 2011)
+                const double lambda = 0.5 * g.tf[i] * g.tf[i] / sigma2 + kBaseDamping;
+                g.cf[i] = g.tf[i] / (sigma2 + lambda); // σᵢ zᵢ, the step along vᵢ
+                g.trace += sigma2 / (sigma2 + lambda); // section 3.4: trace of the damped range projector
+                g.rank += sigma2 > kBaseDamping ? 1 : 0;
+                g.predicted += sigma2 * g.cf[i] * g.cf[i];
+            }
+            g.predicted = std::sqrt(g.predicted); // ‖J N Δx‖: the task-space motion this step promises
+            g.work.noalias() = vf * g.cf;
+            v.noalias() = g.basis * g.work;
+        } else {
+            // eq. 3.24: (J N)† = V Σ† Uᵀ with the SVD read from (J N)(J N)ᵀ = U Σ² Uᵀ
+            g.h.noalias() = g.a * g.a.transpose();
+            g.eig.compute(g.h);
+            const auto& u = g.eig.eigenvectors();
+            const auto& s2 = g.eig.eigenvalues();
+            g.y.noalias() = u.transpose() * g.eprime;
+            for (int i = 0; i < r; ++i) {
+                const double sigma2 = std::max(s2[i], 0.0);
+                // Levenberg–Marquardt damping per singular direction (Sugihara 2011)
+                const double lambda = 0.5 * g.y[i] * g.y[i] + kBaseDamping;
+                g.z[i] = g.y[i] / (sigma2 + lambda);
+                g.trace += sigma2 / (sigma2 + lambda); // section 3.4: trace of the damped range projector
+                g.rank += sigma2 > kBaseDamping ? 1 : 0;
+                g.predicted += sigma2 * g.z[i] * sigma2 * g.z[i];
+            }
+            g.predicted = std::sqrt(g.predicted); // ‖J N Δx‖: the task-space motion this step promises
+            g.u.noalias() = u * g.z;
+            v.noalias() = g.a.transpose() * g.u;
         }
-        g.predicted = std::sqrt(g.predicted); // ‖J N Δx‖: the task-space motion this step promises
-        g.u.noalias() = u * g.z;
-        v.noalias() = g.a.transpose() * g.u;
         if (m > 0) {
             // eq. 5.9: N³ keeps (J N)† bounded as N → 0
             for (int power = 0; power < 3; ++power) {
@@ -543,10 +636,12 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                     // restoration: large steps drift off the levels above at second order
                     if (k > 0)
                         w.restore(model, k, lastGroup);
-                    // lexicographic acceptance: this level no worse, the levels above untouched
+                    // lexicographic acceptance: the levels above untouched, and this level no worse
+                    // or a level above clearly better
                     const double promised = 2.0 * alpha * modelSlope - alpha * alpha * modelCurvature;
                     const double realised = (before - group.residual) * (before + group.residual);
-                    accepted = !w.higherLevelsWorse(k) && group.residual <= before && (promised <= 0.0 || realised >= 1e-4 * promised);
+                    const bool armijo = group.residual <= before && (promised <= 0.0 || realised >= 1e-4 * promised);
+                    accepted = !w.higherLevelsWorse(k) && (armijo || w.higherLevelImproved(k));
                     if (!accepted)
                         alpha = alpha > 1.0 ? 1.0 : 0.5 * alpha;
                 }
