@@ -39,6 +39,11 @@ private slots:
     void saveAndReopen();
     void mirrorPose();
     void rotateDragTurnsTheTool();
+    void gizmoArrowMovesTheTargetAlongItsAxis();
+    void gizmoRingTurnsTheTargetAboutItsAxis();
+    void gizmoDragAbortsWithEscape();
+    void gizmoKeepsItsSizeOnScreen();
+    void ghostsAndPathsDraw();
 };
 
 namespace {
@@ -151,7 +156,7 @@ void TestEditor::dragMovesTheHandAndKeepsTheFeet()
     viewport.setViewPreset(QStringLiteral("front"));
     render::Camera camera = viewport.camera();
     camera.target = worldOf(document, "r_hand");
-    camera.distance = 0.5; // 100 px is then a few centimetres, inside the arm's reach
+    camera.distance = 0.3; // 100 px is then about 5 cm, inside the arm's reach
     viewport.setCamera(camera);
 
     const Eigen::Vector3d hand = worldOf(document, "r_hand");
@@ -389,6 +394,295 @@ void TestEditor::rotateDragTurnsTheTool()
     const Eigen::AngleAxisd turn(document.linkInWorld(tool).linear() * before.transpose());
     const double about = (turn.angle() * turn.axis()).dot(towardViewer);
     QVERIFY2(std::abs(about + M_PI / 6.0) < 0.02, qPrintable(QString("turned %1 rad about the view axis").arg(about)));
+}
+
+namespace {
+
+// The mouse moving with no button held, as when hovering.
+void hover(QWidget* widget, QPointF at)
+{
+    QMouseEvent move(QEvent::MouseMove, at, widget->mapToGlobal(at), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+    QApplication::sendEvent(widget, &move);
+}
+
+// The world placement of a task's target now.
+Eigen::Isometry3d targetInWorld(Document& document, const Task& task)
+{
+    const Eigen::Isometry3d& base = document.linkInWorld(task.base);
+    Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+    target.translation() = base * task.targetPosition;
+    target.linear() = base.linear() * task.targetOrientation.toRotationMatrix();
+    return target;
+}
+
+// kid with the right elbow bent, seen from the front with its right hand selected in the middle
+void poseKidHand(Window& w)
+{
+    Document& document = w.document();
+    Eigen::VectorXd q = document.configuration();
+    q[document.model().findDof("r_shoulder_pitch")] = -0.5;
+    q[document.model().findDof("r_elbow")] = -1.2;
+    document.setPose(q, QStringLiteral("bend the arm"));
+    Viewport& viewport = w.viewport();
+    viewport.setViewPreset(QStringLiteral("front"));
+    render::Camera camera = viewport.camera();
+    camera.target = worldOf(document, "r_hand");
+    camera.distance = 0.8;
+    viewport.setCamera(camera);
+    document.selectLink(document.model().findLink("r_hand"));
+}
+
+// With MARIONETTE_TEST_IMAGES=DIR set, keeps what the viewport shows for a human to look at.
+void keep(Viewport& viewport, const QString& name)
+{
+    const QString dir = qEnvironmentVariable("MARIONETTE_TEST_IMAGES");
+    if (!dir.isEmpty())
+        viewport.grab().toImage().save(dir + QLatin1Char('/') + name + QStringLiteral(".png"));
+}
+
+bool isBlueish(const QColor& c) { return c.blue() > c.red() + 60 && c.blue() > c.green() + 30; }
+bool isYellowish(const QColor& c) { return c.red() > c.blue() + 60 && c.green() > c.blue() + 60; }
+
+} // namespace
+
+void TestEditor::gizmoArrowMovesTheTargetAlongItsAxis()
+{
+    Window w;
+    QVERIFY(w.open(QString::fromStdString(test::robotPath("kid/kid.urdf"))));
+    Document& document = w.document();
+    Viewport& viewport = w.viewport();
+    poseKidHand(w);
+    const int hand = document.model().findLink("r_hand");
+    const auto center = viewport.gizmoCenter();
+    QVERIFY(center);
+    QVERIFY((*center - document.linkInWorld(hand).translation()).norm() < 1e-12); // no task yet: the link origin
+    QCOMPARE(viewport.gizmoMode(), Viewport::GizmoMode::Translate);
+    QVERIFY(!viewport.handlePosition(Viewport::GizmoHandle::RingZ)); // rings belong to the other mode
+    QVERIFY(!viewport.handlePosition(Viewport::GizmoHandle::AxisX)); // x points at the camera
+    const auto grab = viewport.handlePosition(Viewport::GizmoHandle::AxisZ);
+    QVERIFY(grab);
+    QVERIFY(grab->y() < viewport.project(*center)->y() - 20); // z is up on screen
+
+    // the z arrow is blue, and yellow while the mouse is over it
+    QVERIFY(isBlueish(viewport.grabFrame().pixelColor(grab->toPoint())));
+    hover(&viewport, *grab);
+    QCOMPARE(viewport.hoveredHandle(), Viewport::GizmoHandle::AxisZ);
+    QVERIFY(isYellowish(viewport.grabFrame().pixelColor(grab->toPoint())));
+    keep(viewport, QStringLiteral("gizmo-translate"));
+
+    // 50 px up along the arrow
+    const Eigen::VectorXd before = document.configuration();
+    const std::size_t tasksBefore = document.stack().tasks.size();
+    const int undoBefore = document.undoStack()->count();
+    const double metres = 50.0 * viewport.metresPerPixel(*center);
+    drag(&viewport, grab->toPoint(), grab->toPoint() - QPoint(0, 50));
+    QCOMPARE(viewport.toolState(), Viewport::ToolState::Idle);
+    const Task* task = document.stack().find(document.selectedTask());
+    QVERIFY2(task, "the drag selected no task");
+    QCOMPARE(task->link, hand);
+    const Eigen::Vector3d target = targetInWorld(document, *task).translation();
+    QVERIFY2(std::abs(target.x() - center->x()) < 1e-9 && std::abs(target.y() - center->y()) < 1e-9,
+             qPrintable(QString("the target left the z axis by %1 m").arg((target - *center).head<2>().norm())));
+    const double up = target.z() - center->z();
+    QVERIFY2(std::abs(up - metres) < 0.1 * metres, qPrintable(QString("the target rose %1 m, expected %2 m").arg(up).arg(metres)));
+    // the hand followed
+    const Eigen::Vector3d effector = document.linkInWorld(task->link) * task->pointInLink;
+    QVERIFY2((effector - target).norm() < 1e-3, qPrintable(QString("the hand is %1 m from its target").arg((effector - target).norm())));
+    QVERIFY((*viewport.gizmoCenter() - effector).norm() < 1e-12); // and the gizmo with it
+
+    // one drag, one undo entry, and undoing it restores exactly
+    QCOMPARE(document.undoStack()->count(), undoBefore + 1);
+    document.undoStack()->undo();
+    QVERIFY(document.configuration() == before);
+    QCOMPARE(document.stack().tasks.size(), tasksBefore);
+}
+
+void TestEditor::gizmoRingTurnsTheTargetAboutItsAxis()
+{
+    Window w;
+    QVERIFY(w.open(QString::fromStdString(test::robotPath("arm7/arm7.urdf"))));
+    Document& document = w.document();
+    Viewport& viewport = w.viewport();
+    Eigen::VectorXd ready(7);
+    ready << 0, 0.3, 0, -2.0, 0, 0.84, 0; // the tool points down in front of the arm
+    document.setPose(ready, QStringLiteral("ready"));
+    const int tool = document.model().findLink("tool0");
+    viewport.setViewPreset(QStringLiteral("front"));
+    render::Camera camera = viewport.camera();
+    camera.target = document.linkInWorld(tool).translation();
+    camera.distance = 0.8;
+    viewport.setCamera(camera);
+    document.selectLink(tool);
+
+    // E: rings; the x ring faces the camera (front view looks along −x)
+    QTest::keyClick(&viewport, Qt::Key_E);
+    QCOMPARE(viewport.gizmoMode(), Viewport::GizmoMode::Rotate);
+    QVERIFY(!viewport.handlePosition(Viewport::GizmoHandle::AxisZ));
+    const auto grab = viewport.handlePosition(Viewport::GizmoHandle::RingX);
+    const auto center = viewport.project(*viewport.gizmoCenter());
+    QVERIFY(grab && center);
+    hover(&viewport, *grab);
+    QCOMPARE(viewport.hoveredHandle(), Viewport::GizmoHandle::RingX);
+    keep(viewport, QStringLiteral("gizmo-rotate"));
+
+    // carry the grabbed point 30° counter-clockwise round the centre on screen
+    const double turn = M_PI / 6.0;
+    const QPointF from = *grab - *center;
+    const QPointF to(from.x() * std::cos(turn) + from.y() * std::sin(turn), -from.x() * std::sin(turn) + from.y() * std::cos(turn));
+    const Eigen::Matrix3d toolBefore = document.linkInWorld(tool).linear();
+    const Eigen::VectorXd before = document.configuration();
+    const int undoBefore = document.undoStack()->count();
+    drag(&viewport, grab->toPoint(), (*center + to).toPoint());
+    const Task* task = document.stack().find(document.selectedTask());
+    QVERIFY(task);
+    QVERIFY(task->kind == TaskKind::Pose);
+    // the target turned about world x only, by the angle swept (x points at the viewer, so
+    // counter-clockwise on screen is positive)
+    const Eigen::AngleAxisd turned(targetInWorld(document, *task).linear() * toolBefore.transpose());
+    const Eigen::Vector3d rotation = turned.angle() * turned.axis();
+    QVERIFY2(rotation.tail<2>().norm() < 1e-9, qPrintable(QString("the target also turned %1 rad about y, z").arg(rotation.tail<2>().norm())));
+    QVERIFY2(std::abs(rotation.x() - turn) < 0.03, qPrintable(QString("turned %1 rad about x, expected %2").arg(rotation.x()).arg(turn)));
+    // the tool followed its target
+    const Eigen::AngleAxisd followed(document.linkInWorld(tool).linear() * toolBefore.transpose());
+    QVERIFY2(std::abs(followed.angle() - std::abs(rotation.x())) < 0.01,
+             qPrintable(QString("the tool turned %1 rad").arg(followed.angle())));
+
+    QCOMPARE(document.undoStack()->count(), undoBefore + 1);
+    document.undoStack()->undo();
+    QVERIFY(document.configuration() == before);
+}
+
+void TestEditor::gizmoDragAbortsWithEscape()
+{
+    Window w;
+    QVERIFY(w.open(QString::fromStdString(test::robotPath("kid/kid.urdf"))));
+    Document& document = w.document();
+    Viewport& viewport = w.viewport();
+    poseKidHand(w);
+    const auto grab = viewport.handlePosition(Viewport::GizmoHandle::PlaneYZ);
+    QVERIFY(grab);
+    const Eigen::VectorXd before = document.configuration();
+    const std::size_t tasksBefore = document.stack().tasks.size();
+    const int undoBefore = document.undoStack()->count();
+    QTest::mousePress(&viewport, Qt::LeftButton, Qt::NoModifier, grab->toPoint());
+    QCOMPARE(viewport.toolState(), Viewport::ToolState::Dragging);
+    const QPointF at = *grab + QPointF(-30, 20);
+    QMouseEvent move(QEvent::MouseMove, at, viewport.mapToGlobal(at), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(&viewport, &move);
+    QVERIFY(document.configuration() != before);
+    QTest::keyClick(&viewport, Qt::Key_Escape);
+    QCOMPARE(viewport.toolState(), Viewport::ToolState::Idle);
+    QTest::mouseRelease(&viewport, Qt::LeftButton, Qt::NoModifier, at.toPoint());
+    QVERIFY(document.configuration() == before);
+    QCOMPARE(document.stack().tasks.size(), tasksBefore);
+    QCOMPARE(document.undoStack()->count(), undoBefore);
+    QVERIFY(!document.undoStack()->canRedo());
+}
+
+void TestEditor::gizmoKeepsItsSizeOnScreen()
+{
+    Window w;
+    QVERIFY(w.open(QString::fromStdString(test::robotPath("kid/kid.urdf"))));
+    Document& document = w.document();
+    Viewport& viewport = w.viewport();
+    viewport.setViewPreset(QStringLiteral("iso"));
+    document.selectLink(document.model().findLink("r_hand"));
+    const Eigen::Vector3d center = *viewport.gizmoCenter();
+    // from the gizmo's centre to a point on each arrow, near and far: the same pixels
+    const auto reach = [&](double distance) {
+        render::Camera camera = viewport.camera();
+        camera.target = center;
+        camera.distance = distance;
+        viewport.setCamera(camera);
+        std::vector<double> lengths;
+        const QPointF middle = *viewport.project(center);
+        for (auto handle : {Viewport::GizmoHandle::AxisX, Viewport::GizmoHandle::AxisY, Viewport::GizmoHandle::AxisZ}) {
+            const auto at = viewport.handlePosition(handle);
+            lengths.push_back(at ? QLineF(middle, *at).length() : -1.0);
+        }
+        return lengths;
+    };
+    const std::vector<double> near = reach(0.6);
+    keep(viewport, QStringLiteral("gizmo-iso-near"));
+    const std::vector<double> far = reach(2.4);
+    keep(viewport, QStringLiteral("gizmo-iso-far"));
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+        QVERIFY2(near[axis] > 30.0, "an arrow is missing from the iso view");
+        QVERIFY2(std::abs(near[axis] - far[axis]) < 1.5, qPrintable(QString("%1 px near, %2 px far").arg(near[axis]).arg(far[axis])));
+    }
+    QTest::keyClick(&viewport, Qt::Key_E);
+    for (auto ring : {Viewport::GizmoHandle::RingX, Viewport::GizmoHandle::RingY, Viewport::GizmoHandle::RingZ})
+        QVERIFY(viewport.handlePosition(ring));
+    keep(viewport, QStringLiteral("gizmo-iso-rotate"));
+    QTest::keyClick(&viewport, Qt::Key_W);
+    QCOMPARE(viewport.gizmoMode(), Viewport::GizmoMode::Translate);
+}
+
+void TestEditor::ghostsAndPathsDraw()
+{
+    Window w;
+    QVERIFY(w.open(QString::fromStdString(test::robotPath("kid/kid.urdf"))));
+    Document& document = w.document();
+    Viewport& viewport = w.viewport();
+    viewport.setViewPreset(QStringLiteral("front"));
+    viewport.frameRobot();
+    const Model& model = document.model();
+
+    // a ghost with the right arm raised sideways: its forearm where the robot has nothing
+    Ghost ghost;
+    ghost.q = document.configuration();
+    ghost.q[model.findDof("r_shoulder_roll")] = 1.5;
+    ghost.tint = Eigen::Vector4f(0.2f, 0.45f, 1.0f, 0.6f);
+    KinematicsData data(model);
+    forwardKinematics(model, data, ghost.q);
+    placeInWorld(model, data, document.anchor());
+    const int forearm = model.findLink("r_lower_arm");
+    const Eigen::Vector3d ghostForearm = data.linkInWorld[forearm] * model.links[forearm].centerOfMass;
+    const auto pixel = viewport.project(ghostForearm);
+    QVERIFY(pixel);
+    QVERIFY((ghostForearm - document.worldPoint(forearm, model.links[forearm].centerOfMass)).norm() > 0.1);
+    const auto pickedAt = [&] {
+        return render::pickPixel(viewport.scene(), viewport.width(), viewport.height(), Eigen::Vector2d(pixel->x(), pixel->y()));
+    };
+    QVERIFY(!pickedAt());
+    const QColor bare = viewport.grabFrame().pixelColor(pixel->toPoint());
+
+    QSignalSpy messages(&viewport, &Viewport::message);
+    Ghost misfit;
+    misfit.q = Eigen::VectorXd::Zero(3); // not this robot's
+    viewport.setGhosts({ghost, misfit});
+    QCOMPARE(messages.count(), 1); // the misfit is left out, and said so
+    const render::Scene scene = viewport.scene();
+    QCOMPARE(scene.robots.size(), std::size_t(2));
+    QVERIFY(!scene.robots[1].pickable);
+    const QColor ghosted = viewport.grabFrame().pixelColor(pixel->toPoint());
+    QVERIFY2(isBlueish(ghosted) && !isBlueish(bare),
+             qPrintable(QString("%1 → %2").arg(bare.name(), ghosted.name())));
+    QVERIFY(!pickedAt()); // seen, but not picked
+
+    // a path across the empty space beside the robot: dots at its points, a line between them
+    const Eigen::Vector3d side = ghostForearm + Eigen::Vector3d(0, 0, 0.15);
+    Path path;
+    path.points = {side, side + Eigen::Vector3d(0, 0.1, 0.0), side + Eigen::Vector3d(0, 0.2, 0.05)};
+    path.color = Eigen::Vector4f(1.0f, 0.15f, 0.1f, 1.0f);
+    const auto reddish = [](const QColor& c) { return c.red() > c.green() + 80 && c.red() > c.blue() + 80; };
+    const auto middle = viewport.project(0.5 * (path.points[0] + path.points[1]));
+    const auto dot = viewport.project(path.points[1]);
+    QVERIFY(middle && dot);
+    QImage frame = viewport.grabFrame();
+    QVERIFY(!reddish(frame.pixelColor(dot->toPoint())));
+    viewport.setPaths({path});
+    frame = viewport.grabFrame();
+    QVERIFY(reddish(frame.pixelColor(dot->toPoint())));
+    bool line = false;
+    for (int dy = -1; dy <= 1; ++dy)
+        line = line || reddish(frame.pixelColor(middle->toPoint() + QPoint(0, dy)));
+    QVERIFY(line);
+    keep(viewport, QStringLiteral("ghosts-paths"));
+
+    // another document starts without them
+    QVERIFY(w.open(QString::fromStdString(test::robotPath("kid/kid.urdf"))));
+    QVERIFY(viewport.ghosts().empty() && viewport.paths().empty());
 }
 
 QTEST_MAIN(TestEditor)

@@ -1,5 +1,5 @@
 # Renderer tests: meshes and picking on the CPU, pictures through OSMesa, all headless.
-find_package(Qt6 6.4 REQUIRED COMPONENTS Gui)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Gui OpenGL)
 set(CMAKE_AUTOMOC ON)
 marionette_add_test(test_meshes SOURCES test_meshes.cpp LIBS marionette_render)
 marionette_add_test(test_picking SOURCES test_picking.cpp LIBS marionette_render)
@@ -9,7 +9,7 @@ if(TARGET marionette-cli)
   target_compile_definitions(test_render_cli PRIVATE MARIONETTE_CLI="$<TARGET_FILE:marionette-cli>")
   add_dependencies(test_render_cli marionette-cli)
 endif()
-marionette_add_test(test_qtcontext SOURCES test_qtcontext.cpp LIBS marionette_render)
+marionette_add_test(test_qtcontext SOURCES test_qtcontext.cpp LIBS marionette_render Qt6::OpenGL)
 # the same test with a real Qt OpenGL context, on a virtual X display when there is one
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)

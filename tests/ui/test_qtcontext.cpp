@@ -12,6 +12,7 @@
 #include <QGuiApplication>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QOpenGLFramebufferObject>
 #include <QSurfaceFormat>
 #include <QtTest>
 
@@ -26,6 +27,7 @@ private slots:
     void surfaceFormat();
     void offscreenPlatformFallsBackToOsMesa();
     void qtContextGivesTheOsMesaPicture();
+    void ghostsAndOnTopInTheCallersFramebuffer();
 };
 
 namespace {
@@ -47,6 +49,18 @@ Scene kidScene(MeshCache& cache)
     scene.options.samples = 1; // multisampling patterns differ between drivers
     frameBounds(scene.camera, robotBounds(*robot.visuals, robot.linkInWorld), 4.0 / 3.0);
     return scene;
+}
+
+// Pixels that differ by more than rasterisation does between drivers.
+int differentPixels(const QImage& a, const QImage& b)
+{
+    int different = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) {
+            const QColor p = a.pixelColor(x, y), q = b.pixelColor(x, y);
+            different += std::max({std::abs(p.red() - q.red()), std::abs(p.green() - q.green()), std::abs(p.blue() - q.blue())}) > 24;
+        }
+    return different;
 }
 
 } // namespace
@@ -102,13 +116,58 @@ void TestQtContext::qtContextGivesTheOsMesaPicture()
     const QImage fromOsMesa = osmesa.render(scene, 320, 240);
     QCOMPARE(fromQt.size(), fromOsMesa.size());
     // the same picture up to rasterisation: few pixels differ, and by little
-    int different = 0;
-    for (int y = 0; y < fromQt.height(); ++y)
-        for (int x = 0; x < fromQt.width(); ++x) {
-            const QColor a = fromQt.pixelColor(x, y), b = fromOsMesa.pixelColor(x, y);
-            different += std::max({std::abs(a.red() - b.red()), std::abs(a.green() - b.green()), std::abs(a.blue() - b.blue())}) > 24;
-        }
+    const int different = differentPixels(fromQt, fromOsMesa);
     QVERIFY2(different < fromQt.width() * fromQt.height() / 100, qPrintable(QString::number(different)));
+}
+
+void TestQtContext::ghostsAndOnTopInTheCallersFramebuffer()
+{
+    // as the viewport's QOpenGLWidget draws: into a framebuffer the renderer did not make, with a
+    // ghost (whose depth handling needs a buffer of the renderer's own) and an on-top overlay
+    if (!qtCanCreateGlContext())
+        QSKIP("Qt cannot create an OpenGL 3.3 context on this platform");
+    MeshCache cache;
+    Scene scene = kidScene(cache);
+    RobotInstance ghost = scene.robots[0];
+    ghost.tint = Eigen::Vector4f(0.3f, 0.5f, 1.0f, 0.4f);
+    ghost.pickable = false;
+    for (Eigen::Isometry3d& placement : ghost.linkInWorld)
+        placement.translation().y() += 0.15;
+    scene.robots.push_back(ghost);
+    Polygon square;
+    const Eigen::Vector3d middle = scene.camera.target;
+    square.vertices = {middle + Eigen::Vector3d(0, -0.05, -0.05), middle + Eigen::Vector3d(0, 0.05, -0.05),
+                       middle + Eigen::Vector3d(0, 0.05, 0.05), middle + Eigen::Vector3d(0, -0.05, 0.05)};
+    square.fill = Eigen::Vector4f(1.0f, 0.0f, 1.0f, 1.0f);
+    scene.overlays.onTop.polygons.push_back(square);
+    QImage fromQt;
+    {
+        QOpenGLContext context;
+        context.setFormat(viewportSurfaceFormat(0));
+        QVERIFY(context.create());
+        QOffscreenSurface surface;
+        surface.setFormat(context.format());
+        surface.create();
+        QVERIFY(context.makeCurrent(&surface));
+        {
+            QOpenGLFramebufferObject framebuffer(320, 240, QOpenGLFramebufferObject::CombinedDepthStencil);
+            Renderer renderer(qtGlLoader(), &context);
+            QVERIFY2(renderer.ok(), renderer.error().c_str());
+            renderer.render(scene, framebuffer.handle(), 320, 240);
+            fromQt = framebuffer.toImage();
+        }
+        context.doneCurrent();
+    }
+    OffscreenRenderer osmesa;
+    QVERIFY(osmesa.ok());
+    const QImage fromOsMesa = osmesa.render(scene, 320, 240);
+    QCOMPARE(fromQt.size(), fromOsMesa.size());
+    const int different = differentPixels(fromQt, fromOsMesa);
+    QVERIFY2(different < fromQt.width() * fromQt.height() / 100, qPrintable(QString::number(different)));
+    const auto pixel = projectToPixel(scene.camera, 320, 240, middle);
+    QVERIFY(pixel);
+    QCOMPARE(fromQt.pixelColor(int(pixel->x()), int(pixel->y())), QColor(255, 0, 255));
+    QCOMPARE(fromQt.pixelColor(int(pixel->x()), int(pixel->y()) + 30).alpha(), 255);
 }
 
 QTEST_MAIN(TestQtContext)

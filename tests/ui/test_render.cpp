@@ -30,6 +30,10 @@ private slots:
     void sameFrameTwiceIsIdentical();
     void twoThreadsTwoContexts();
     void ghostsAreTranslucent();
+    void ghostsDoNotHideEachOther_data();
+    void ghostsDoNotHideEachOther();
+    void ghostsLeaveNoDepth();
+    void onTopOverlayShowsThroughTheRobot();
     void overlaysAreDrawn();
     void sharedRobotsRender_data();
     void sharedRobotsRender();
@@ -302,6 +306,93 @@ void TestRender::ghostsAreTranslucent()
     const Eigen::Vector3f expected = 0.5f * opaque + 0.5f * background.head<3>();
     QVERIFY2((ghost - expected).cwiseAbs().maxCoeff() < 0.03f,
              qPrintable(QStringLiteral("%1 %2 %3").arg(ghost.x()).arg(ghost.y()).arg(ghost.z())));
+}
+
+void TestRender::ghostsDoNotHideEachOther_data()
+{
+    QTest::addColumn<int>("samples");
+    QTest::newRow("multisampled") << 4;
+    QTest::newRow("single-sampled") << 1;
+}
+
+void TestRender::ghostsDoNotHideEachOther()
+{
+    // two half-transparent ghosts in the same place: each shows its nearest surface, so the
+    // flange is 3/4 of the way from the background to solid (one ghost's depth would hide the
+    // other and leave it half way)
+    QFETCH(int, samples);
+    const Posed arm = posed(test::robotPath("arm6/arm6.urdf"), armPose(0.3));
+    Scene scene = plainScene(arm);
+    scene.options.samples = samples;
+    const int link6 = arm.model->findLink("link6");
+    const auto pixel = projectToPixel(scene.camera, width, height, arm.linkInWorld[std::size_t(link6)] * Eigen::Vector3d(0.0175, 0, 0));
+    QVERIFY(pixel);
+    const Eigen::Vector3f opaque = rgb(m_renderer->render(scene, width, height), *pixel);
+    scene.robots[0].tint.w() = 0.5f;
+    scene.robots[0].pickable = false;
+    scene.robots.push_back(scene.robots[0]);
+    const QImage image = m_renderer->render(scene, width, height);
+    const Eigen::Vector3f ghosts = rgb(image, *pixel);
+    // the picture stays opaque, or a compositor would show through where ghosts are
+    QCOMPARE(image.pixelColor(int(pixel->x()), int(pixel->y())).alpha(), 255);
+    const Eigen::Vector3f expected = 0.75f * opaque + 0.25f * background.head<3>();
+    QVERIFY2((ghosts - expected).cwiseAbs().maxCoeff() < 0.03f,
+             qPrintable(QStringLiteral("%1 %2 %3, expected %4 %5 %6").arg(ghosts.x()).arg(ghosts.y()).arg(ghosts.z())
+                            .arg(expected.x()).arg(expected.y()).arg(expected.z())));
+}
+
+void TestRender::ghostsLeaveNoDepth()
+{
+    // a line behind a ghost is seen through it once: with the ghost's depth left in the buffer
+    // the pass for lines hidden behind the robot would draw it a second time over the ghost
+    const Posed arm = posed(test::robotPath("arm6/arm6.urdf"), armPose(0.3));
+    Scene scene = plainScene(arm);
+    scene.options.samples = 1; // a one-pixel line covers its pixel fully
+    const int link6 = arm.model->findLink("link6");
+    const Eigen::Vector3d flange = arm.linkInWorld[std::size_t(link6)] * Eigen::Vector3d(0.0175, 0, 0);
+    const auto pixel = projectToPixel(scene.camera, width, height, flange);
+    QVERIFY(pixel);
+    const Eigen::Vector2d centre(std::floor(pixel->x()) + 0.5, std::floor(pixel->y()) + 0.5);
+    const Ray ray = pixelRay(scene.camera, width, height, centre);
+    const Eigen::Vector3d behind = ray.origin + ((flange - ray.origin).norm() + 0.2) * ray.direction;
+    const Eigen::Vector3d right = ray.direction.cross(Eigen::Vector3d::UnitZ()).normalized();
+    const Line line{behind - 0.1 * right, behind + 0.1 * right, Eigen::Vector4f(1.0f, 0.0f, 1.0f, 1.0f)};
+    scene.robots[0].tint.w() = 0.5f;
+    const Eigen::Vector3f ghostOverBackground = rgb(m_renderer->render(scene, width, height), centre);
+    scene.overlays.lines.push_back(line);
+    const Eigen::Vector3f seen = rgb(m_renderer->render(scene, width, height), centre);
+    // the ghost's own colour, blended once over the line
+    const Eigen::Vector3f ghost = 2.0f * ghostOverBackground - background.head<3>();
+    const Eigen::Vector3f expected = 0.5f * ghost + 0.5f * line.color.head<3>();
+    QVERIFY2((seen - expected).cwiseAbs().maxCoeff() < 0.03f,
+             qPrintable(QStringLiteral("%1 %2 %3, expected %4 %5 %6").arg(seen.x()).arg(seen.y()).arg(seen.z())
+                            .arg(expected.x()).arg(expected.y()).arg(expected.z())));
+}
+
+void TestRender::onTopOverlayShowsThroughTheRobot()
+{
+    // a square well behind the arm, on top of it anyway, in exactly its colour
+    const Posed arm = posed(test::robotPath("arm6/arm6.urdf"), armPose(0.3));
+    Scene scene = plainScene(arm);
+    const int link6 = arm.model->findLink("link6");
+    const Eigen::Vector3d flange = arm.linkInWorld[std::size_t(link6)] * Eigen::Vector3d(0.0175, 0, 0);
+    const auto pixel = projectToPixel(scene.camera, width, height, flange);
+    QVERIFY(pixel);
+    Polygon square;
+    const Eigen::Vector3d eye = scene.camera.eye();
+    const Eigen::Vector3d behind = eye + 1.25 * (flange - eye); // on the same line of sight
+    square.vertices = {behind + Eigen::Vector3d(-0.02, 0, -0.02), behind + Eigen::Vector3d(0.02, 0, -0.02),
+                       behind + Eigen::Vector3d(0.02, 0, 0.02), behind + Eigen::Vector3d(-0.02, 0, 0.02)};
+    square.fill = Eigen::Vector4f(1.0f, 0.0f, 1.0f, 1.0f);
+    square.outline = Eigen::Vector4f::Zero();
+    scene.overlays.polygons.push_back(square);
+    const QImage hidden = m_renderer->render(scene, width, height);
+    QVERIFY(isShadeOf(rgb(hidden, *pixel), flangeDark)); // an ordinary polygon stays behind
+    scene.overlays.polygons.clear();
+    scene.overlays.onTop.polygons.push_back(square);
+    const Eigen::Vector3f seen = rgb(m_renderer->render(scene, width, height), *pixel);
+    QVERIFY2((seen - Eigen::Vector3f(1, 0, 1)).cwiseAbs().maxCoeff() < 2.5f / 255,
+             qPrintable(QStringLiteral("%1 %2 %3").arg(seen.x()).arg(seen.y()).arg(seen.z())));
 }
 
 void TestRender::overlaysAreDrawn()

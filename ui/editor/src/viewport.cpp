@@ -9,6 +9,7 @@
 #include <marionette/render/renderer.hpp>
 
 #include <QKeyEvent>
+#include <QLineF>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLWidget>
@@ -19,6 +20,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <span>
 
 namespace marionette::editor {
 
@@ -28,7 +31,9 @@ class GlView final : public QOpenGLWidget {
 public:
     explicit GlView(Viewport& viewport) : QOpenGLWidget(&viewport), m_viewport(viewport)
     {
-        setFormat(render::viewportSurfaceFormat(4));
+        // the renderer multisamples in its own buffer when still; a multisampled widget on top
+        // would pay twice, and during a drag the renderer draws single-sampled for speed
+        setFormat(render::viewportSurfaceFormat(0));
         setAttribute(Qt::WA_TransparentForMouseEvents);
         setFocusPolicy(Qt::NoFocus);
     }
@@ -53,7 +58,10 @@ protected:
         QElapsedTimer timer;
         timer.start();
         const qreal ratio = devicePixelRatioF();
-        m_renderer->render(m_viewport.scene(), defaultFramebufferObject(), int(width() * ratio), int(height() * ratio));
+        render::Scene frame = m_viewport.scene();
+        if (m_viewport.interactive())
+            frame.options.samples = 1;
+        m_renderer->render(frame, defaultFramebufferObject(), int(width() * ratio), int(height() * ratio));
         m_viewport.m_lastFrameMs = timer.nsecsElapsed() * 1e-6;
         if (m_viewport.m_options.showLinkNames) {
             QPainter painter(this);
@@ -68,6 +76,8 @@ private:
 
 namespace {
 
+using GizmoHandle = Viewport::GizmoHandle;
+
 Eigen::Vector3d worldAxis(Viewport::Constraint constraint)
 {
     switch (constraint) {
@@ -76,6 +86,145 @@ Eigen::Vector3d worldAxis(Viewport::Constraint constraint)
     case Viewport::Constraint::Z: return Eigen::Vector3d::UnitZ();
     default: return Eigen::Vector3d::Zero();
     }
+}
+
+// s such that point + s·axis (axis unit) is the point of that line nearest the ray; nullopt
+// when the line runs along the ray
+std::optional<double> closestOnAxis(const render::Ray& ray, const Eigen::Vector3d& point, const Eigen::Vector3d& axis)
+{
+    const Eigen::Vector3d w0 = point - ray.origin;
+    const double b = axis.dot(ray.direction);
+    const double denominator = 1.0 - b * b;
+    if (denominator < 1e-9)
+        return std::nullopt;
+    return (b * ray.direction.dot(w0) - axis.dot(w0)) / denominator;
+}
+
+// where the ray meets the plane through `point` with unit `normal`; nullopt behind or along it
+std::optional<Eigen::Vector3d> onPlane(const render::Ray& ray, const Eigen::Vector3d& point, const Eigen::Vector3d& normal)
+{
+    const double facing = ray.direction.dot(normal);
+    if (std::abs(facing) < 1e-9)
+        return std::nullopt;
+    const double t = (point - ray.origin).dot(normal) / facing;
+    if (t < 0.0)
+        return std::nullopt;
+    return ray.origin + t * ray.direction;
+}
+
+// the gizmo's sizes in logical pixels, the same on screen at any distance
+constexpr double axisFromPixels = 20.0; // arrows start clear of the centre, where the link is grabbed
+constexpr double axisToPixels = 95.0;
+constexpr double headPixels = 16.0;
+constexpr double shaftHalfPixels = 1.6;
+constexpr double headHalfPixels = 5.5;
+constexpr double planeFromPixels = 28.0;
+constexpr double planeToPixels = 44.0;
+constexpr double ringPixels = 80.0;
+constexpr double ringHalfPixels = 1.6;
+constexpr int ringSegments = 64;
+constexpr double grabPixels = 7.0;          // how near a handle a press must be
+constexpr double shortestAxisPixels = 12.0; // an arrow seen nearly end-on is hidden
+constexpr double smallestPlanePixels = 40.0; // a square seen nearly edge-on is hidden (pixels²)
+
+const GizmoHandle translateHandles[] = {GizmoHandle::PlaneYZ, GizmoHandle::PlaneZX, GizmoHandle::PlaneXY,
+                                        GizmoHandle::AxisX, GizmoHandle::AxisY, GizmoHandle::AxisZ};
+const GizmoHandle rotateHandles[] = {GizmoHandle::RingX, GizmoHandle::RingY, GizmoHandle::RingZ};
+
+std::span<const GizmoHandle> handlesOf(Viewport::GizmoMode mode)
+{
+    if (mode == Viewport::GizmoMode::Translate)
+        return translateHandles;
+    return rotateHandles;
+}
+
+bool isAxis(GizmoHandle h) { return h == GizmoHandle::AxisX || h == GizmoHandle::AxisY || h == GizmoHandle::AxisZ; }
+bool isPlane(GizmoHandle h) { return h == GizmoHandle::PlaneYZ || h == GizmoHandle::PlaneZX || h == GizmoHandle::PlaneXY; }
+bool isRing(GizmoHandle h) { return h == GizmoHandle::RingX || h == GizmoHandle::RingY || h == GizmoHandle::RingZ; }
+
+// 0, 1, 2 for x, y, z: an arrow's or a ring's axis, a plane's normal
+int axisIndex(GizmoHandle h)
+{
+    switch (h) {
+    case GizmoHandle::AxisX: case GizmoHandle::PlaneYZ: case GizmoHandle::RingX: return 0;
+    case GizmoHandle::AxisY: case GizmoHandle::PlaneZX: case GizmoHandle::RingY: return 1;
+    default: return 2;
+    }
+}
+
+Eigen::Vector3d unitAxis(int axis) { return Eigen::Vector3d::Unit(axis); }
+
+// a plane's two spanning axes and a ring's in-plane basis, right-handed about the normal
+Eigen::Vector3d firstInPlane(int normal) { return unitAxis((normal + 1) % 3); }
+Eigen::Vector3d secondInPlane(int normal) { return unitAxis((normal + 2) % 3); }
+
+// a handle in the world (m) around the gizmo centre, `scale` metres per pixel: an arrow's two
+// ends, a square's four corners in order, or a ring's points round, the first repeated last
+std::vector<Eigen::Vector3d> handlePoints(GizmoHandle handle, const Eigen::Vector3d& center, double scale)
+{
+    const int axis = axisIndex(handle);
+    if (isAxis(handle))
+        return {center + axisFromPixels * scale * unitAxis(axis), center + axisToPixels * scale * unitAxis(axis)};
+    const Eigen::Vector3d u = firstInPlane(axis) * scale, v = secondInPlane(axis) * scale;
+    if (isPlane(handle))
+        return {center + planeFromPixels * (u + v), center + planeToPixels * u + planeFromPixels * v,
+                center + planeToPixels * (u + v), center + planeFromPixels * u + planeToPixels * v};
+    std::vector<Eigen::Vector3d> ring;
+    for (int k = 0; k <= ringSegments; ++k) {
+        const double angle = 2.0 * M_PI * k / ringSegments;
+        ring.push_back(center + ringPixels * (std::cos(angle) * u + std::sin(angle) * v));
+    }
+    return ring;
+}
+
+Eigen::Vector4f axisColor(int axis)
+{
+    const Eigen::Vector4f colors[3] = {{0.93f, 0.24f, 0.27f, 1.0f}, {0.45f, 0.80f, 0.16f, 1.0f}, {0.24f, 0.52f, 0.98f, 1.0f}};
+    return colors[axis];
+}
+const Eigen::Vector4f hoverColor(1.0f, 0.86f, 0.25f, 1.0f);
+
+double distanceToSegment(const QPointF& p, const QPointF& a, const QPointF& b)
+{
+    const QPointF ab = b - a;
+    const double length2 = QPointF::dotProduct(ab, ab);
+    const double t = length2 > 0.0 ? std::clamp(QPointF::dotProduct(p - a, ab) / length2, 0.0, 1.0) : 0.0;
+    const QPointF nearest = a + t * ab;
+    return std::hypot(p.x() - nearest.x(), p.y() - nearest.y());
+}
+
+double signedArea(const std::vector<QPointF>& polygon)
+{
+    double area = 0.0;
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+        const QPointF& a = polygon[i];
+        const QPointF& b = polygon[(i + 1) % polygon.size()];
+        area += a.x() * b.y() - b.x() * a.y();
+    }
+    return 0.5 * area;
+}
+
+bool insideConvex(const QPointF& p, const std::vector<QPointF>& polygon)
+{
+    const double orientation = signedArea(polygon) > 0.0 ? 1.0 : -1.0;
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+        const QPointF& a = polygon[i];
+        const QPointF& b = polygon[(i + 1) % polygon.size()];
+        const double cross = (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x());
+        if (cross * orientation < 0.0)
+            return false;
+    }
+    return true;
+}
+
+// a flat quad or triangle of the gizmo, without outline
+render::Polygon gizmoFace(std::vector<Eigen::Vector3d> vertices, const Eigen::Vector4f& color)
+{
+    render::Polygon face;
+    face.vertices = std::move(vertices);
+    face.fill = color;
+    face.outline = Eigen::Vector4f::Zero();
+    return face;
 }
 
 } // namespace
@@ -119,8 +268,19 @@ void Viewport::setDocument(Document* document)
     m_document = document;
     m_visuals.reset();
     m_hoverLink = -1;
+    m_hoverHandle = GizmoHandle::None;
+    // ghosts and paths are poses of one robot: another document's do not apply
+    m_ghosts.clear();
+    m_ghostPlacements.clear();
+    m_paths.clear();
     if (m_document) {
         connect(m_document, &Document::configurationChanged, this, &Viewport::requestRender);
+        connect(m_document, &Document::configurationChanged, this, [this] {
+            // ghosts stand where the anchor does: place them again when it changed
+            const Anchor& anchor = m_document->anchor();
+            if (!m_ghosts.empty() && (anchor.link != m_ghostAnchor.link || anchor.linkInWorld.matrix() != m_ghostAnchor.linkInWorld.matrix()))
+                placeGhosts();
+        });
         connect(m_document, &Document::stackChanged, this, &Viewport::requestRender);
         connect(m_document, &Document::selectionChanged, this, &Viewport::requestRender);
         connect(m_document, &QObject::destroyed, this, [this] { m_document = nullptr; m_visuals.reset(); requestRender(); });
@@ -227,6 +387,45 @@ void Viewport::setOptions(const ViewportOptions& options)
     requestRender();
 }
 
+// ---- onion skinning ----
+
+void Viewport::setGhosts(std::vector<Ghost> ghosts)
+{
+    m_ghosts = std::move(ghosts);
+    placeGhosts();
+    requestRender();
+}
+
+void Viewport::placeGhosts()
+{
+    // forward kinematics then the anchor's placement, as the document places its robot
+    m_ghostPlacements.assign(m_ghosts.size(), {});
+    if (!m_document)
+        return;
+    const Model& model = m_document->model();
+    m_ghostAnchor = m_document->anchor();
+    KinematicsData data(model);
+    int leftOut = 0;
+    for (std::size_t i = 0; i < m_ghosts.size(); ++i) {
+        if (m_ghosts[i].q.size() != model.dofCount()) {
+            ++leftOut;
+            continue;
+        }
+        forwardKinematics(model, data, m_ghosts[i].q);
+        placeInWorld(model, data, m_ghostAnchor);
+        m_ghostPlacements[i] = data.linkInWorld;
+    }
+    if (leftOut > 0)
+        emit message(tr("%n ghost(s) left out: their joint values do not fit %1 (%2 degrees of freedom)", nullptr, leftOut)
+                         .arg(QString::fromStdString(model.name)).arg(model.dofCount()));
+}
+
+void Viewport::setPaths(std::vector<Path> paths)
+{
+    m_paths = std::move(paths);
+    requestRender();
+}
+
 // ---- the scene ----
 
 render::Scene Viewport::scene() const
@@ -247,6 +446,24 @@ render::Scene Viewport::scene() const
     robot.showJointAxes = m_options.showJointAxes;
     robot.showLinkFrames = m_options.showLinkFrames;
     scene.robots.push_back(std::move(robot));
+    for (std::size_t i = 0; i < m_ghosts.size() && i < m_ghostPlacements.size(); ++i) {
+        if (m_ghostPlacements[i].empty())
+            continue;
+        render::RobotInstance ghost;
+        ghost.visuals = m_visuals;
+        ghost.linkInWorld = m_ghostPlacements[i];
+        ghost.tint = m_ghosts[i].tint;
+        ghost.pickable = false;
+        scene.robots.push_back(std::move(ghost));
+    }
+    for (const Path& path : m_paths) {
+        // dots a few pixels across wherever they are
+        for (std::size_t k = 0; k < path.points.size(); ++k) {
+            if (k > 0)
+                scene.overlays.lines.push_back({path.points[k - 1], path.points[k], path.color});
+            scene.overlays.points.push_back({path.points[k], 2.5 * std::abs(metresPerPixel(path.points[k])), path.color});
+        }
+    }
 
     if (m_options.showTargets) {
         for (const Task& task : document.stack().tasks) {
@@ -276,7 +493,277 @@ render::Scene Viewport::scene() const
         scene.overlays.supportPolygon = supportPolygon(document);
         scene.overlays.centerOfMass.insideSupport = scene.overlays.supportPolygon.size() < 3 || insideSupport(scene.overlays.supportPolygon, com);
     }
+    addGizmo(scene);
     return scene;
+}
+
+// ---- the gizmo ----
+
+void Viewport::setGizmoMode(GizmoMode mode)
+{
+    if (mode == m_gizmoMode)
+        return;
+    m_gizmoMode = mode;
+    m_hoverHandle = GizmoHandle::None;
+    emit gizmoModeChanged(mode);
+    requestRender();
+}
+
+const Task* Viewport::gizmoTask() const
+{
+    // the task Document::grabLink hands a drag of the selected link: a position or pose task
+    // on it or on a frame fixed to it, pins excepted
+    const Model& model = m_document->model();
+    const int link = m_document->selectedLink();
+    for (const Task& task : m_document->stack().tasks) {
+        if (!task.enabled || task.id.rfind("pin_", 0) == 0 || task.link < 0 || (task.kind != TaskKind::Position && task.kind != TaskKind::Pose))
+            continue;
+        int carrier = task.link;
+        while (carrier != link && carrier > 0 && model.joints[model.links[carrier].parentJoint].type == JointType::Fixed)
+            carrier = model.links[carrier].parentLink;
+        if (carrier == link)
+            return &task;
+    }
+    return nullptr;
+}
+
+std::optional<Eigen::Vector3d> Viewport::gizmoCenter() const
+{
+    if (!m_document || !m_visuals || !m_options.showGizmo)
+        return std::nullopt;
+    const int link = m_document->selectedLink();
+    if (link < 0)
+        return std::nullopt;
+    if (const Task* task = gizmoTask())
+        return m_document->linkInWorld(task->link) * task->pointInLink;
+    return m_document->linkInWorld(link).translation();
+}
+
+std::vector<QPointF> Viewport::handleOutline(GizmoHandle handle) const
+{
+    // the handle projected into widget pixels: an arrow's two ends, a square's four corners or a
+    // closed ring; empty when it is not offered in this mode or is seen too nearly edge-on
+    const auto center = gizmoCenter();
+    if (!center || handle == GizmoHandle::None || isRing(handle) != (m_gizmoMode == GizmoMode::Rotate))
+        return {};
+    std::vector<QPointF> outline;
+    for (const Eigen::Vector3d& point : handlePoints(handle, *center, metresPerPixel(*center))) {
+        const auto pixel = project(point);
+        if (!pixel)
+            return {};
+        outline.push_back(*pixel);
+    }
+    if (isAxis(handle) && std::hypot(outline[1].x() - outline[0].x(), outline[1].y() - outline[0].y()) < shortestAxisPixels)
+        return {};
+    if (isPlane(handle) && std::abs(signedArea(outline)) < smallestPlanePixels)
+        return {};
+    return outline;
+}
+
+double Viewport::handleDistance(GizmoHandle handle, const QPointF& position) const
+{
+    // pixels from a line or ring; 0 inside a square, infinite outside it or when not shown
+    const std::vector<QPointF> outline = handleOutline(handle);
+    double distance = std::numeric_limits<double>::infinity();
+    if (outline.empty())
+        return distance;
+    if (isPlane(handle))
+        return insideConvex(position, outline) ? 0.0 : distance;
+    for (std::size_t k = 0; k + 1 < outline.size(); ++k)
+        distance = std::min(distance, distanceToSegment(position, outline[k], outline[k + 1]));
+    return distance;
+}
+
+Viewport::GizmoHandle Viewport::handleAt(const QPointF& position) const
+{
+    // the nearest handle within reach; squares come first, so a press inside one takes it
+    GizmoHandle best = GizmoHandle::None;
+    double bestDistance = grabPixels;
+    for (GizmoHandle handle : handlesOf(m_gizmoMode)) {
+        const double distance = handleDistance(handle, position);
+        if (distance < bestDistance || (distance == 0.0 && best == GizmoHandle::None)) {
+            best = handle;
+            bestDistance = distance;
+        }
+    }
+    return best;
+}
+
+std::optional<QPointF> Viewport::handlePosition(GizmoHandle handle) const
+{
+    const std::vector<QPointF> outline = handleOutline(handle);
+    if (outline.empty())
+        return std::nullopt;
+    std::vector<QPointF> candidates;
+    if (isAxis(handle)) {
+        for (double t : {0.6, 0.5, 0.7, 0.4, 0.8, 0.3, 0.9})
+            candidates.push_back(outline[0] + t * (outline[1] - outline[0]));
+    } else if (isPlane(handle)) {
+        candidates.push_back((outline[0] + outline[1] + outline[2] + outline[3]) / 4.0);
+    } else {
+        candidates.assign(outline.begin(), outline.end() - 1);
+    }
+    // the candidate farthest from every other handle, so that a press there is unambiguous
+    std::optional<QPointF> best;
+    double bestMargin = -1.0;
+    for (const QPointF& candidate : candidates) {
+        if (handleAt(candidate) != handle)
+            continue;
+        double margin = std::numeric_limits<double>::infinity();
+        for (GizmoHandle other : handlesOf(m_gizmoMode)) {
+            if (other != handle)
+                margin = std::min(margin, handleDistance(other, candidate));
+        }
+        if (margin > bestMargin + 1e-9) {
+            best = candidate;
+            bestMargin = margin;
+        }
+    }
+    return best;
+}
+
+void Viewport::addGizmo(render::Scene& scene) const
+{
+    const auto center = gizmoCenter();
+    if (!center)
+        return;
+    const double scale = metresPerPixel(*center);
+    const Eigen::Vector3d view = (*center - m_camera.eye()).normalized();
+    const GizmoHandle lit = m_dragHandle != GizmoHandle::None ? m_dragHandle : m_hoverHandle;
+    std::vector<render::Polygon>& faces = scene.overlays.onTop.polygons;
+    // a band of constant width on screen from a to b
+    const auto band = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double halfPixels, const Eigen::Vector4f& color) {
+        const Eigen::Vector3d side = (b - a).cross(view);
+        if (side.norm() < 1e-12)
+            return;
+        const Eigen::Vector3d offset = side.normalized() * halfPixels * scale;
+        faces.push_back(gizmoFace({a - offset, b - offset, b + offset, a + offset}, color));
+    };
+    for (GizmoHandle handle : handlesOf(m_gizmoMode)) {
+        // the same visibility as for picking: what is drawn can be grabbed
+        if (handleOutline(handle).empty())
+            continue;
+        const std::vector<Eigen::Vector3d> points = handlePoints(handle, *center, scale);
+        const bool highlighted = handle == lit;
+        const Eigen::Vector4f color = highlighted ? hoverColor : axisColor(axisIndex(handle));
+        const double widen = highlighted ? 1.5 : 1.0;
+        if (isPlane(handle)) {
+            render::Polygon square;
+            square.vertices = points;
+            square.outline = color;
+            square.fill = color;
+            square.fill.w() = highlighted ? 0.75f : 0.4f;
+            faces.push_back(std::move(square));
+        } else if (isRing(handle)) {
+            for (std::size_t k = 0; k + 1 < points.size(); ++k)
+                band(points[k], points[k + 1], widen * ringHalfPixels, color);
+        } else {
+            // shaft, then a head pointing out
+            const Eigen::Vector3d direction = (points[1] - points[0]).normalized();
+            const Eigen::Vector3d headBase = points[1] - headPixels * scale * direction;
+            band(points[0], headBase, widen * shaftHalfPixels, color);
+            const Eigen::Vector3d side = direction.cross(view).normalized() * headHalfPixels * scale;
+            faces.push_back(gizmoFace({headBase - side, points[1], headBase + side}, color));
+        }
+    }
+}
+
+void Viewport::startGizmoDrag(GizmoHandle handle, const QPointF& position)
+{
+    Document& document = *m_document;
+    const Eigen::Vector3d center = *gizmoCenter();
+    m_dragId = ++m_dragCounter + 1000 * int(reinterpret_cast<std::uintptr_t>(this) & 0xff);
+    m_dragUndoIndex = document.undoStack()->index();
+    // the link's drag task, or a new one at the link origin (where the gizmo then sits)
+    m_dragTask = document.grabLink(document.selectedLink(), Eigen::Vector3d::Zero(), m_dragId);
+    const Task* task = document.stack().find(m_dragTask);
+    if (!task) {
+        m_dragTask.clear();
+        return;
+    }
+    const Eigen::Isometry3d& base = document.linkInWorld(task->base);
+    m_dragStartTarget = base * task->targetPosition;
+    m_dragStartOrientation = task->kind == TaskKind::Pose ? Eigen::Quaterniond(base.linear() * task->targetOrientation.toRotationMatrix())
+                                                          : Eigen::Quaterniond(document.linkInWorld(task->link).linear());
+    m_gizmoStartCenter = center;
+    m_gizmoGrab = center;
+    m_gizmoEdgeOn = false;
+    const render::Ray ray = render::pixelRay(m_camera, width(), height(), Eigen::Vector2d(position.x(), position.y()));
+    const Eigen::Vector3d axis = unitAxis(axisIndex(handle));
+    if (isAxis(handle)) {
+        if (const auto s = closestOnAxis(ray, center, axis))
+            m_gizmoGrab = center + *s * axis;
+    } else if (isPlane(handle)) {
+        if (const auto hit = onPlane(ray, center, axis))
+            m_gizmoGrab = *hit;
+    } else {
+        const auto hit = onPlane(ray, center, axis);
+        // a ring seen nearly edge-on turns by the mouse's travel along it on screen
+        m_gizmoEdgeOn = !hit || std::abs(ray.direction.dot(axis)) < 0.2;
+        if (hit)
+            m_gizmoGrab = *hit;
+        if (m_gizmoEdgeOn) {
+            const std::vector<QPointF> outline = handleOutline(handle);
+            std::size_t nearest = 0;
+            for (std::size_t k = 0; k + 1 < outline.size(); ++k) {
+                if (QLineF(position, outline[k]).length() < QLineF(position, outline[nearest]).length())
+                    nearest = k;
+            }
+            const std::size_t next = (nearest + 1) % (outline.size() - 1);
+            QPointF tangent = outline[next] - outline[nearest];
+            const double length = std::hypot(tangent.x(), tangent.y());
+            m_gizmoTangent = length > 1e-9 ? tangent / length : QPointF(1, 0);
+            m_gizmoRadiusPixels = ringPixels;
+        }
+    }
+    m_dragHandle = handle;
+    m_hoverHandle = handle;
+    document.selectTask(m_dragTask);
+    m_state = ToolState::Dragging;
+    requestRender();
+}
+
+void Viewport::dragGizmo(const QPointF& position)
+{
+    const Task* task = m_document->stack().find(m_dragTask);
+    if (!task)
+        return;
+    const render::Ray ray = render::pixelRay(m_camera, width(), height(), Eigen::Vector2d(position.x(), position.y()));
+    const int index = axisIndex(m_dragHandle);
+    const Eigen::Vector3d axis = unitAxis(index);
+    const Eigen::Isometry3d& base = m_document->linkInWorld(task->base);
+    if (isRing(m_dragHandle)) {
+        double angle = 0.0;
+        if (m_gizmoEdgeOn) {
+            angle = QPointF::dotProduct(position - m_pressPosition, m_gizmoTangent) / m_gizmoRadiusPixels;
+        } else {
+            // the angle swept about the axis from the grabbed point of the ring's plane
+            const auto hit = onPlane(ray, m_gizmoStartCenter, axis);
+            if (!hit)
+                return;
+            const Eigen::Vector3d from = m_gizmoGrab - m_gizmoStartCenter;
+            const Eigen::Vector3d to = *hit - m_gizmoStartCenter;
+            angle = std::atan2(axis.dot(from.cross(to)), from.dot(to));
+        }
+        const Eigen::Quaterniond turned = Eigen::AngleAxisd(angle, axis) * m_dragStartOrientation;
+        m_document->rotateTarget(m_dragTask, Eigen::Quaterniond(base.linear().transpose() * turned.toRotationMatrix()), m_dragId);
+        return;
+    }
+    Eigen::Vector3d delta = Eigen::Vector3d::Zero();
+    if (isAxis(m_dragHandle)) {
+        const auto s = closestOnAxis(ray, m_gizmoStartCenter, axis);
+        if (!s)
+            return;
+        delta[index] = *s - (m_gizmoGrab - m_gizmoStartCenter).dot(axis);
+    } else {
+        const auto hit = onPlane(ray, m_gizmoStartCenter, axis);
+        if (!hit)
+            return;
+        delta = *hit - m_gizmoGrab;
+        delta[index] = 0.0; // exactly in the plane
+    }
+    const Eigen::Vector3d targetInBase = base.inverse(Eigen::Isometry) * (m_dragStartTarget + delta);
+    m_document->moveTarget(m_dragTask, targetInBase, m_dragId);
 }
 
 std::optional<QPointF> Viewport::project(const Eigen::Vector3d& pointInWorld) const
@@ -349,26 +836,34 @@ void Viewport::paintEvent(QPaintEvent*)
     }
     if (m_frameDirty || m_frame.isNull()) {
         // while dragging, trade resolution for fluid frames when the software path is slow
-        const double scale = m_state == ToolState::Idle ? 1.0 : m_resolutionScale;
+        const double scale = interactive() ? m_resolutionScale : 1.0;
         const int w = std::max(1, int(width() * scale));
         const int h = std::max(1, int(height() * scale));
         QElapsedTimer timer;
         timer.start();
         render::Scene frame = scene();
         // llvmpipe's multisampling costs about three frames' time: full quality when still only
-        if (m_state != ToolState::Idle)
+        if (interactive())
             frame.options.samples = 1;
         m_frame = m_software->render(frame, w, h);
         m_lastFrameMs = timer.nsecsElapsed() * 1e-6;
-        if (m_state != ToolState::Idle && m_lastFrameMs > 25.0)
+        if (interactive() && m_lastFrameMs > 25.0)
             m_resolutionScale = std::max(0.5, m_resolutionScale * 0.8);
-        else if (m_state == ToolState::Idle)
+        else if (!interactive())
             m_resolutionScale = 1.0;
         m_frameDirty = false;
     }
     painter.setRenderHint(QPainter::SmoothPixmapTransform);
     painter.drawImage(rect(), m_frame);
     drawOverlayText(painter);
+}
+
+void Viewport::setInteractive(bool on)
+{
+    if (on == m_interactive)
+        return;
+    m_interactive = on;
+    requestRender(); // back to full quality when it ends
 }
 
 void Viewport::resizeEvent(QResizeEvent* event)
@@ -409,6 +904,11 @@ void Viewport::mousePressEvent(QMouseEvent* event)
         return;
     const bool orbitModifier = event->modifiers() & Qt::AltModifier;
     if (event->button() == Qt::LeftButton && !orbitModifier && m_document) {
+        if (const GizmoHandle handle = handleAt(event->position()); handle != GizmoHandle::None) {
+            startGizmoDrag(handle, event->position());
+            if (m_state == ToolState::Dragging)
+                return;
+        }
         if (const auto hit = pickAt(event->position())) {
             Document& document = *m_document;
             document.selectLink(hit->link);
@@ -443,7 +943,13 @@ void Viewport::mouseMoveEvent(QMouseEvent* event)
     const QPointF position = event->position();
     switch (m_state) {
     case ToolState::Idle: {
-        const auto hit = pickAt(position);
+        const GizmoHandle handle = handleAt(position);
+        if (handle != m_hoverHandle) {
+            m_hoverHandle = handle;
+            requestRender();
+        }
+        // over a handle the handle is what a press takes, not the link behind it
+        const auto hit = handle == GizmoHandle::None ? pickAt(position) : std::nullopt;
         const int link = hit ? hit->link : -1;
         if (link != m_hoverLink) {
             m_hoverLink = link;
@@ -455,16 +961,16 @@ void Viewport::mouseMoveEvent(QMouseEvent* event)
     case ToolState::Dragging: {
         if (!m_document)
             break;
+        if (m_dragHandle != GizmoHandle::None) {
+            dragGizmo(position);
+            break;
+        }
         Eigen::Vector3d delta = pointOnDragPlane(position) - m_dragPlanePoint;
         const Eigen::Vector3d axis = worldAxis(m_constraint);
         if (!axis.isZero()) {
             // along one world axis: the closest point of the axis line to the mouse ray
             const render::Ray ray = render::pixelRay(m_camera, width(), height(), Eigen::Vector2d(position.x(), position.y()));
-            const Eigen::Vector3d w0 = m_dragPlanePoint - ray.origin;
-            const double b = axis.dot(ray.direction);
-            const double denominator = 1.0 - b * b;
-            const double s = denominator > 1e-9 ? (b * ray.direction.dot(w0) - axis.dot(w0)) / denominator : 0.0;
-            delta = s * axis;
+            delta = closestOnAxis(ray, m_dragPlanePoint, axis).value_or(0.0) * axis;
         }
         const Task* task = m_document->stack().find(m_dragTask);
         if (!task)
@@ -513,11 +1019,13 @@ void Viewport::mouseMoveEvent(QMouseEvent* event)
     m_lastPosition = position;
 }
 
-void Viewport::mouseReleaseEvent(QMouseEvent*)
+void Viewport::mouseReleaseEvent(QMouseEvent* event)
 {
     m_state = ToolState::Idle;
     m_rotating = false;
     m_dragTask.clear();
+    m_dragHandle = GizmoHandle::None;
+    m_hoverHandle = handleAt(event->position());
     requestRender();
 }
 
@@ -527,12 +1035,16 @@ void Viewport::abortDrag()
         // the drag is one merged undo entry: drop it, leaving no redo behind
         QUndoStack* stack = m_document->undoStack();
         while (stack->index() > m_dragUndoIndex && stack->index() > 0) {
-            const_cast<QUndoCommand*>(stack->command(stack->index() - 1))->setObsolete(true);
             stack->undo();
+            // QUndoStack drops an obsolete command instead of redoing it
+            const_cast<QUndoCommand*>(stack->command(stack->index()))->setObsolete(true);
+            stack->redo();
         }
     }
     m_state = ToolState::Idle;
     m_dragTask.clear();
+    m_dragHandle = GizmoHandle::None;
+    m_hoverHandle = GizmoHandle::None;
 }
 
 void Viewport::wheelEvent(QWheelEvent* event)
@@ -557,6 +1069,8 @@ void Viewport::keyPressEvent(QKeyEvent* event)
     case Qt::Key_Z: m_constraint = Constraint::Z; return;
     case Qt::Key_H: m_constraint = Constraint::Horizontal; return;
     case Qt::Key_R: m_rotateKey = true; return;
+    case Qt::Key_W: setGizmoMode(GizmoMode::Translate); return;
+    case Qt::Key_E: setGizmoMode(GizmoMode::Rotate); return;
     case Qt::Key_Left: m_camera.azimuth += 10.0; break;
     case Qt::Key_Right: m_camera.azimuth -= 10.0; break;
     case Qt::Key_Up: m_camera.elevation = std::min(89.0, m_camera.elevation + 10.0); break;
@@ -580,6 +1094,10 @@ void Viewport::keyReleaseEvent(QKeyEvent* event)
 
 void Viewport::leaveEvent(QEvent* event)
 {
+    if (m_state == ToolState::Idle && m_hoverHandle != GizmoHandle::None) {
+        m_hoverHandle = GizmoHandle::None;
+        requestRender();
+    }
     if (m_hoverLink >= 0 && m_state == ToolState::Idle) {
         m_hoverLink = -1;
         emit hoveredLinkChanged(-1);

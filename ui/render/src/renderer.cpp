@@ -137,12 +137,17 @@ struct Renderer::Impl {
     int msWidth = 0, msHeight = 0, msSamples = 0;
     int resolveWidth = 0, resolveHeight = 0;
     int maxSamples = 1;
+    // the opaque scene's depth, kept while ghosts draw so that none of them hides another
+    GLuint depthSaveFbo = 0, depthSave = 0;
+    int depthSaveWidth = 0, depthSaveHeight = 0, depthSaveSamples = -1;
 
     QImage readback; // the last renderImage(), reused
 
     // per frame
     Eigen::Matrix4f viewProjection = Eigen::Matrix4f::Identity();
     Eigen::Vector3f eye = Eigen::Vector3f::Zero();
+    GLuint drawFbo = 0;  // the framebuffer drawScene draws into
+    int drawSamples = 0; // its samples, 0 when single-sampled
     FrameStats stats;
 
     GLuint compile(GLenum type, const char* source);
@@ -154,8 +159,11 @@ struct Renderer::Impl {
     GLuint texture(const std::string& path);
     void ensureMultisampleBuffer(int width, int height, int samples);
     void ensureResolveBuffer(int width, int height);
+    void ensureDepthSaveBuffer(int width, int height, int samples);
+    void copyDepth(GLuint from, GLuint to, int width, int height);
 
     void beginLit();
+    void blendOver();
     void drawMesh(const std::shared_ptr<const CpuMesh>& mesh, const Eigen::Affine3d& meshInWorld, bool mirrored,
                   const Eigen::Vector4f& color, const std::string& texturePath = {}, bool useMeshColors = false,
                   const Eigen::Vector4f& tint = Eigen::Vector4f::Ones(), const std::function<Eigen::Vector4f(Eigen::Vector4f)>* adjust = nullptr);
@@ -169,6 +177,9 @@ struct Renderer::Impl {
     void drawGrid(const RenderOptions& options);
     void drawMarkers(const Scene& scene, float alpha);
     void drawOverlays(const Scene& scene);
+    void addPolygon(const std::vector<Eigen::Vector3d>& vertices, const Eigen::Vector4f& fill, const Eigen::Vector4f& outline);
+    void drawGhosts(const Scene& scene, int width, int height);
+    void drawOnTop(const Scene& scene);
     void drawScene(const Scene& scene, int width, int height);
 };
 
@@ -274,10 +285,10 @@ void Renderer::Impl::destroy()
     textures.clear();
     gl.DeleteVertexArrays(1, &flatVao);
     gl.DeleteBuffers(1, &flatBuffer);
-    const GLuint fbos[] = {msFbo, resolveFbo};
-    gl.DeleteFramebuffers(2, fbos);
-    const GLuint renderbuffers[] = {msColor, msDepth, resolveColor, resolveDepth};
-    gl.DeleteRenderbuffers(4, renderbuffers);
+    const GLuint fbos[] = {msFbo, resolveFbo, depthSaveFbo};
+    gl.DeleteFramebuffers(3, fbos);
+    const GLuint renderbuffers[] = {msColor, msDepth, resolveColor, resolveDepth, depthSave};
+    gl.DeleteRenderbuffers(5, renderbuffers);
     if (litProgram)
         gl.DeleteProgram(litProgram);
     if (flatProgram)
@@ -348,8 +359,10 @@ GLuint Renderer::Impl::texture(const std::string& path)
     return id;
 }
 
+// samples ≤ 1 makes it single-sampled: a buffer of the renderer's own to draw ghosts in
 void Renderer::Impl::ensureMultisampleBuffer(int width, int height, int samples)
 {
+    samples = samples > 1 ? samples : 0;
     if (msFbo && msWidth == width && msHeight == height && msSamples == samples)
         return;
     if (!msFbo) {
@@ -387,6 +400,41 @@ void Renderer::Impl::ensureResolveBuffer(int width, int height)
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, resolveDepth);
     resolveWidth = width;
     resolveHeight = height;
+}
+
+void Renderer::Impl::ensureDepthSaveBuffer(int width, int height, int samples)
+{
+    // a depth blit needs the same format and sample count on both sides
+    if (depthSaveFbo && depthSaveWidth == width && depthSaveHeight == height && depthSaveSamples == samples)
+        return;
+    if (!depthSaveFbo) {
+        gl.GenFramebuffers(1, &depthSaveFbo);
+        gl.GenRenderbuffers(1, &depthSave);
+    }
+    gl.BindRenderbuffer(GL_RENDERBUFFER, depthSave);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, depthSaveFbo);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depthSave);
+    gl.DrawBuffer(GL_NONE);
+    gl.ReadBuffer(GL_NONE);
+    depthSaveWidth = width;
+    depthSaveHeight = height;
+    depthSaveSamples = samples;
+}
+
+void Renderer::Impl::copyDepth(GLuint from, GLuint to, int width, int height)
+{
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    gl.BlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, drawFbo);
+}
+
+void Renderer::Impl::blendOver()
+{
+    // colour over colour; the framebuffer's alpha stays the background's, or a compositor
+    // (QOpenGLWidget's) would show the picture through wherever something translucent was drawn
+    gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
 }
 
 void Renderer::Impl::beginLit()
@@ -579,25 +627,88 @@ void Renderer::Impl::drawMarkers(const Scene& scene, float alpha)
     }
 }
 
+void Renderer::Impl::addPolygon(const std::vector<Eigen::Vector3d>& v, const Eigen::Vector4f& fill,
+                                const Eigen::Vector4f& outline)
+{
+    // a translucent fill and an outline
+    for (std::size_t i = 1; i + 1 < v.size(); ++i)
+        addTriangle(v[0], v[i], v[i + 1], fill);
+    if (outline.w() <= 0.0f)
+        return;
+    for (std::size_t i = 0; i < v.size() && v.size() > 1; ++i)
+        addLine(v[i], v[(i + 1) % v.size()], outline);
+}
+
 void Renderer::Impl::drawOverlays(const Scene& scene)
 {
     const Overlays& overlays = scene.overlays;
     drawMarkers(scene, 1.0f);
-    // support polygon and free polygons: a translucent fill and an outline
-    const auto polygon = [&](const std::vector<Eigen::Vector3d>& v, const Eigen::Vector4f& fill, const Eigen::Vector4f& outline) {
-        for (std::size_t i = 1; i + 1 < v.size(); ++i)
-            addTriangle(v[0], v[i], v[i + 1], fill);
-        for (std::size_t i = 0; i < v.size() && v.size() > 1; ++i)
-            addLine(v[i], v[(i + 1) % v.size()], outline);
-    };
     if (overlays.supportPolygon.size() >= 2) {
         std::vector<Eigen::Vector3d> lifted = overlays.supportPolygon;
         for (Eigen::Vector3d& p : lifted)
             p.z() += 0.001; // above the grid
-        polygon(lifted, {0.2f, 0.8f, 0.3f, 0.3f}, {0.2f, 0.9f, 0.3f, 1.0f});
+        addPolygon(lifted, {0.2f, 0.8f, 0.3f, 0.3f}, {0.2f, 0.9f, 0.3f, 1.0f});
     }
     for (const Polygon& p : overlays.polygons)
-        polygon(p.vertices, p.fill, p.outline);
+        addPolygon(p.vertices, p.fill, p.outline);
+}
+
+void Renderer::Impl::drawGhosts(const Scene& scene, int width, int height)
+{
+    std::vector<const RobotInstance*> ghosts;
+    for (const RobotInstance& robot : scene.robots) {
+        if (robot.visuals && robot.tint.w() < 0.999f)
+            ghosts.push_back(&robot);
+    }
+    if (ghosts.empty())
+        return;
+    // far to near, so that each blends over the ones behind it
+    const Eigen::Vector3d eyeInWorld = scene.camera.eye();
+    std::vector<std::pair<double, const RobotInstance*>> byDistance;
+    for (const RobotInstance* ghost : ghosts) {
+        const Eigen::AlignedBox3d box = robotBounds(*ghost->visuals, ghost->linkInWorld);
+        byDistance.emplace_back(box.isEmpty() ? 0.0 : (box.center() - eyeInWorld).norm(), ghost);
+    }
+    std::stable_sort(byDistance.begin(), byDistance.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+
+    // each ghost lays down its own depth first so that only its nearest surface blends, then the
+    // opaque scene's depth comes back: ghosts neither hide one another nor what is drawn after
+    ensureDepthSaveBuffer(width, height, drawSamples);
+    copyDepth(drawFbo, depthSaveFbo, width, height);
+    gl.Enable(GL_BLEND);
+    blendOver();
+    for (const auto& [distance, ghost] : byDistance) {
+        beginLit();
+        gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        gl.DepthMask(GL_TRUE);
+        gl.DepthFunc(GL_LESS);
+        drawRobot(*ghost, scene.options);
+        gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        gl.DepthMask(GL_FALSE);
+        gl.DepthFunc(GL_LEQUAL);
+        drawRobot(*ghost, scene.options);
+        gl.DepthMask(GL_TRUE);
+        gl.DepthFunc(GL_LESS);
+        copyDepth(depthSaveFbo, drawFbo, width, height);
+    }
+}
+
+void Renderer::Impl::drawOnTop(const Scene& scene)
+{
+    const OnTopOverlay& onTop = scene.overlays.onTop;
+    if (onTop.polygons.empty() && onTop.lines.empty())
+        return;
+    gl.Disable(GL_DEPTH_TEST);
+    gl.DepthMask(GL_FALSE);
+    gl.Enable(GL_BLEND);
+    blendOver();
+    for (const Polygon& p : onTop.polygons)
+        addPolygon(p.vertices, p.fill, p.outline);
+    for (const Line& line : onTop.lines)
+        addLine(line.from, line.to, line.color);
+    flushFlat();
+    gl.DepthMask(GL_TRUE);
+    gl.Enable(GL_DEPTH_TEST);
 }
 
 void Renderer::Impl::drawScene(const Scene& scene, int width, int height)
@@ -621,15 +732,9 @@ void Renderer::Impl::drawScene(const Scene& scene, int width, int height)
 
     // opaque robots and solid markers
     beginLit();
-    std::vector<const RobotInstance*> ghosts;
     for (const RobotInstance& robot : scene.robots) {
-        if (!robot.visuals)
-            continue;
-        if (robot.tint.w() < 0.999f) {
-            ghosts.push_back(&robot);
-            continue;
-        }
-        drawRobot(robot, options);
+        if (robot.visuals && robot.tint.w() >= 0.999f)
+            drawRobot(robot, options);
     }
     if (options.showWorldAxes)
         drawTriad(Eigen::Isometry3d::Identity(), options.axisLength);
@@ -656,34 +761,14 @@ void Renderer::Impl::drawScene(const Scene& scene, int width, int height)
 
     // translucent: grid, lines and fills, blended over the opaque scene
     gl.Enable(GL_BLEND);
-    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    blendOver();
     if (options.showGrid)
         drawGrid(options);
     gl.DepthMask(GL_FALSE);
     flushFlat();
     gl.DepthMask(GL_TRUE);
 
-    // ghosts, far to near; each first lays down its own depth so only its nearest surface blends
-    std::sort(ghosts.begin(), ghosts.end(), [&](const RobotInstance* a, const RobotInstance* b) {
-        const auto distance = [&](const RobotInstance* r) {
-            const Eigen::AlignedBox3d box = robotBounds(*r->visuals, r->linkInWorld);
-            return box.isEmpty() ? 0.0 : (box.center() - camera.eye()).norm();
-        };
-        return distance(a) > distance(b);
-    });
-    for (const RobotInstance* ghost : ghosts) {
-        beginLit();
-        gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-        gl.DepthMask(GL_TRUE);
-        gl.DepthFunc(GL_LESS);
-        drawRobot(*ghost, options);
-        gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-        gl.DepthMask(GL_FALSE);
-        gl.DepthFunc(GL_LEQUAL);
-        drawRobot(*ghost, options);
-        gl.DepthMask(GL_TRUE);
-        gl.DepthFunc(GL_LESS);
-    }
+    drawGhosts(scene, width, height);
 
     // markers hidden behind the robot show through, faintly
     gl.DepthMask(GL_FALSE);
@@ -693,6 +778,8 @@ void Renderer::Impl::drawScene(const Scene& scene, int width, int height)
     flushFlat();
     gl.DepthFunc(GL_LESS);
     gl.DepthMask(GL_TRUE);
+
+    drawOnTop(scene);
     gl.Disable(GL_BLEND);
     gl.BindVertexArray(0);
     gl.UseProgram(0);
@@ -715,11 +802,17 @@ FrameStats Renderer::render(const Scene& scene, unsigned framebuffer, int width,
     if (!m->ok || width <= 0 || height <= 0)
         return m->stats;
     const int samples = std::min(scene.options.samples, m->maxSamples);
-    if (samples > 1) {
-        // draw multisampled, then resolve into the caller's framebuffer
+    // ghosts save and restore depth by blits, which need a depth format the renderer knows
+    const bool ghosts = std::any_of(scene.robots.begin(), scene.robots.end(),
+                                    [](const RobotInstance& r) { return r.visuals && r.tint.w() < 0.999f; });
+    if (samples > 1 || (ghosts && framebuffer != m->resolveFbo)) {
+        // draw into the renderer's own buffer (multisampled or not), then blit into the caller's
         m->ensureMultisampleBuffer(width, height, samples);
         m->gl.BindFramebuffer(GL_FRAMEBUFFER, m->msFbo);
-        m->gl.Enable(GL_MULTISAMPLE);
+        if (samples > 1)
+            m->gl.Enable(GL_MULTISAMPLE);
+        m->drawFbo = m->msFbo;
+        m->drawSamples = m->msSamples;
         m->drawScene(scene, width, height);
         m->gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m->msFbo);
         m->gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
@@ -727,6 +820,8 @@ FrameStats Renderer::render(const Scene& scene, unsigned framebuffer, int width,
         m->gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     } else {
         m->gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+        m->drawFbo = framebuffer;
+        m->drawSamples = 0;
         m->drawScene(scene, width, height);
     }
     return m->stats;

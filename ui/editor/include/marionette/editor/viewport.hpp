@@ -4,13 +4,16 @@
 // context; OSMesa images otherwise (QT_QPA_PLATFORM=offscreen, no GL driver).
 //
 // The tool is a state machine (idle/hovering → dragging | orbiting | panning, Esc aborts);
-// picking is CPU ray casting, so tests drive it with synthetic events.
+// picking is CPU ray casting, so tests drive it with synthetic events. The selected link carries
+// a gizmo (arrows, plane squares or rings) whose handles are picked in widget pixels.
 
+#include <marionette/kinematics.hpp>
 #include <marionette/render/camera.hpp>
 #include <marionette/render/meshcache.hpp>
 #include <marionette/render/picking.hpp>
 #include <marionette/render/robotvisuals.hpp>
 #include <marionette/render/scene.hpp>
+#include <marionette/tasks.hpp>
 
 #include <QElapsedTimer>
 #include <QImage>
@@ -19,6 +22,7 @@
 
 #include <memory>
 #include <optional>
+#include <vector>
 
 namespace marionette::render {
 class OffscreenRenderer;
@@ -35,6 +39,20 @@ struct ViewportOptions {
     bool showJointAxes = false;
     bool showLinkFrames = false;
     bool showLinkNames = false;
+    bool showGizmo = true;
+};
+
+// The document's robot at another configuration, drawn translucent and not pickable (onion
+// skinning), placed in the world by the document's anchor as the robot itself is.
+struct Ghost {
+    Eigen::VectorXd q;  // rad or m per degree of freedom of the document's model
+    Eigen::Vector4f tint = Eigen::Vector4f(0.55f, 0.7f, 1.0f, 0.35f); // multiplies the colours; alpha < 1
+};
+
+// A polyline through world points with a small dot at each (an effector's path over time).
+struct Path {
+    std::vector<Eigen::Vector3d> points; // world (m)
+    Eigen::Vector4f color = Eigen::Vector4f(1.0f, 0.8f, 0.3f, 1.0f);
 };
 
 class Viewport : public QWidget {
@@ -45,6 +63,10 @@ public:
     enum class ToolState { Idle, Dragging, Orbiting, Panning };
     // axis a drag is held to (world frame); None moves in the plane facing the camera
     enum class Constraint { None, X, Y, Z, Horizontal };
+    // what the gizmo on the selected link offers: arrows and plane squares, or rings (W / E)
+    enum class GizmoMode { Translate, Rotate };
+    // a gizmo handle; axes and rings are world axes, a plane is named by the two axes it spans
+    enum class GizmoHandle { None, AxisX, AxisY, AxisZ, PlaneYZ, PlaneZX, PlaneXY, RingX, RingY, RingZ };
 
     explicit Viewport(QWidget* parent = nullptr);
     ~Viewport() override;
@@ -64,7 +86,31 @@ public:
     void setConstraint(Constraint constraint) { m_constraint = constraint; }
     Constraint constraint() const { return m_constraint; }
     ToolState toolState() const { return m_state; }
+    // Frames drawn as during a drag (single-sampled; the software path lowers its resolution
+    // when slow) while something else moves the robot, such as playback.
+    void setInteractive(bool on);
+    bool interactive() const { return m_interactive || m_state != ToolState::Idle; }
     int hoveredLink() const { return m_hoverLink; }
+
+    GizmoMode gizmoMode() const { return m_gizmoMode; }
+    void setGizmoMode(GizmoMode mode);
+    // The handle under the mouse, or the one being dragged; None otherwise.
+    GizmoHandle hoveredHandle() const { return m_hoverHandle; }
+    // Where the gizmo sits (world, m): on the selected link, at the point its drag task acts on,
+    // else at the link origin; nullopt when no link is selected or the gizmo is hidden.
+    std::optional<Eigen::Vector3d> gizmoCenter() const;
+    // The handle a press at a widget pixel (logical, top-left origin) grabs; None when none.
+    GizmoHandle handleAt(const QPointF& position) const;
+    // A widget pixel where a press grabs `handle`; nullopt when it is not shown in this mode or
+    // seen edge-on.
+    std::optional<QPointF> handlePosition(GizmoHandle handle) const;
+
+    // Onion skinning: replaces the ghosts and the paths drawn with the robot (none by default;
+    // a new document clears them). A ghost whose q does not fit the model is left out.
+    void setGhosts(std::vector<Ghost> ghosts);
+    const std::vector<Ghost>& ghosts() const { return m_ghosts; }
+    void setPaths(std::vector<Path> paths);
+    const std::vector<Path>& paths() const { return m_paths; }
 
     // The scene the viewport draws now.
     render::Scene scene() const;
@@ -84,6 +130,7 @@ public:
 
 signals:
     void hoveredLinkChanged(int link);
+    void gizmoModeChanged(GizmoMode mode);
     void loadProgressChanged(double progress); // [0, 1]
     void meshesReady();
     void message(const QString& text);
@@ -108,6 +155,14 @@ private:
     std::optional<render::PickResult> pickAt(const QPointF& position) const;
     Eigen::Vector3d pointOnDragPlane(const QPointF& position) const;
     void abortDrag();
+    void placeGhosts();
+    // the gizmo: the task its drags move, its handles in widget pixels, its drawing and its drag
+    const Task* gizmoTask() const;
+    std::vector<QPointF> handleOutline(GizmoHandle handle) const;
+    double handleDistance(GizmoHandle handle, const QPointF& position) const;
+    void addGizmo(render::Scene& scene) const;
+    void startGizmoDrag(GizmoHandle handle, const QPointF& position);
+    void dragGizmo(const QPointF& position);
 
     Document* m_document = nullptr;
     Backend m_backend = Backend::Software;
@@ -123,6 +178,7 @@ private:
     bool m_frameDirty = true;
     double m_lastFrameMs = 0.0;
     double m_resolutionScale = 1.0; // software path: below 1 while dragging if frames are slow
+    bool m_interactive = false;
 
     // tool state
     ToolState m_state = ToolState::Idle;
@@ -141,6 +197,22 @@ private:
     bool m_rotating = false;
     QPointF m_rotateCenter;              // pixel of the effector the rotation turns about
     Eigen::Quaterniond m_dragStartOrientation = Eigen::Quaterniond::Identity(); // world
+
+    // gizmo
+    GizmoMode m_gizmoMode = GizmoMode::Translate;
+    GizmoHandle m_hoverHandle = GizmoHandle::None;
+    GizmoHandle m_dragHandle = GizmoHandle::None; // None: the drag is not a gizmo drag
+    Eigen::Vector3d m_gizmoStartCenter = Eigen::Vector3d::Zero(); // world, at the press
+    Eigen::Vector3d m_gizmoGrab = Eigen::Vector3d::Zero();  // world: the grabbed point on the handle's line, plane or ring
+    bool m_gizmoEdgeOn = false;      // a ring seen edge-on turns by the mouse's travel along it
+    QPointF m_gizmoTangent;          // that ring's direction on screen at the grab (unit, pixels)
+    double m_gizmoRadiusPixels = 1.0;
+
+    // onion skinning
+    std::vector<Ghost> m_ghosts;
+    std::vector<std::vector<Eigen::Isometry3d>> m_ghostPlacements; // linkInWorld per ghost; empty: left out
+    Anchor m_ghostAnchor;            // the anchor the placements were made with
+    std::vector<Path> m_paths;
 };
 
 } // namespace marionette::editor

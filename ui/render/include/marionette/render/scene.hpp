@@ -51,7 +51,14 @@ struct Point {
 struct Polygon {
     std::vector<Eigen::Vector3d> vertices;  // world (m), in order around a convex outline
     Eigen::Vector4f fill = Eigen::Vector4f(0.2f, 0.8f, 0.3f, 0.35f);
-    Eigen::Vector4f outline = Eigen::Vector4f(0.2f, 0.8f, 0.3f, 1.0f);
+    Eigen::Vector4f outline = Eigen::Vector4f(0.2f, 0.8f, 0.3f, 1.0f); // alpha 0: no outline
+};
+
+// Handles that must stay visible and grabbable wherever the robot is (the viewport's gizmo):
+// drawn last, blended, without depth test, in the order given (fills, then lines).
+struct OnTopOverlay {
+    std::vector<Polygon> polygons;
+    std::vector<Line> lines;
 };
 
 struct CenterOfMass {
@@ -67,6 +74,7 @@ struct Overlays {
     std::vector<Polygon> polygons;
     CenterOfMass centerOfMass;
     std::vector<Eigen::Vector3d> supportPolygon; // ground outline (world, m, z ≈ 0), convex order; empty: none
+    OnTopOverlay onTop;
 };
 
 struct RenderOptions {
@@ -82,7 +90,9 @@ struct RenderOptions {
 };
 
 struct Scene {
-    std::vector<RobotInstance> robots; // opaque ones first or not: the renderer sorts ghosts
+    // opaque ones first or not: ghosts (tint alpha < 1) are drawn after everything opaque, far to
+    // near, blended, each showing only its nearest surface, and they leave no depth behind
+    std::vector<RobotInstance> robots;
     Overlays overlays;
     Camera camera;
     RenderOptions options;
