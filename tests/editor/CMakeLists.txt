@@ -1,3 +1,7 @@
 set(CMAKE_AUTOMOC ON)
 # The editor's headless tests: real widgets under QT_QPA_PLATFORM=offscreen, OSMesa pixels.
 marionette_add_test(test_editor SOURCES test_editor.cpp LIBS marionette_editor)
+# The editor's animation side: timeline, curves, export dialog, feasibility, recovery.
+marionette_add_test(test_timeline SOURCES test_timeline.cpp dialogs.hpp LIBS marionette_editor)
+target_compile_definitions(test_timeline PRIVATE MARIONETTE_CLI="$<TARGET_FILE:marionette-cli>" MARIONETTE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_timeline marionette-cli)

@@ -1,6 +1,6 @@
 # marionette_editor: the document with its undo stack, the viewport and its tools, the panels
 # and the main window (Qt Widgets).
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGLWidgets)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGLWidgets Concurrent)
 set(CMAKE_AUTOMOC ON)
 
 add_library(marionette_editor STATIC
@@ -9,14 +9,24 @@ add_library(marionette_editor STATIC
   include/marionette/editor/panels.hpp
   include/marionette/editor/mainwindow.hpp
   include/marionette/editor/support.hpp
+  include/marionette/editor/analysis.hpp
+  include/marionette/editor/timeline.hpp
+  include/marionette/editor/curves.hpp
+  include/marionette/editor/exportdialog.hpp
+  include/marionette/editor/autosave.hpp
   src/document.cpp
   src/viewport.cpp
   src/panels.cpp
   src/mainwindow.cpp
   src/support.cpp
+  src/analysis.cpp
+  src/timeline.cpp
+  src/curves.cpp
+  src/exportdialog.cpp
+  src/autosave.cpp
 )
 target_include_directories(marionette_editor PUBLIC include)
 target_link_libraries(marionette_editor
-  PUBLIC marionette_engine marionette_render Qt6::Widgets Qt6::OpenGLWidgets)
+  PUBLIC marionette_engine marionette_render Qt6::Widgets Qt6::OpenGLWidgets Qt6::Concurrent)
 target_compile_definitions(marionette_editor PRIVATE MARIONETTE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 marionette_warnings(marionette_editor)

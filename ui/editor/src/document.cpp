@@ -1,5 +1,6 @@
 #include "marionette/editor/document.hpp"
 
+#include <marionette/bake.hpp>
 #include <marionette/urdf.hpp>
 
 #include <QFileInfo>
@@ -13,7 +14,7 @@ namespace marionette::editor {
 namespace {
 
 // Undo command kinds; drags of one kind with one drag id merge into a single entry.
-enum CommandKind { MoveTargetKind = 1, JointValueKind = 2 };
+enum CommandKind { MoveTargetKind = 1, JointValueKind = 2, MoveKeysKind = 3 };
 
 // Every edit of the document is a state transition: the command keeps the state before and
 // after, so undo and redo restore the targets, the configuration and the stack exactly. Edits
@@ -122,6 +123,13 @@ Document::Document(LoadedProject loaded, QString path)
         m_project.anchorInWorld = m_anchor.linkInWorld;
         updateKinematics();
     }
+    // the clip and time the timeline showed when the project was saved
+    if (!m_project.clips.empty())
+        m_currentClip = m_project.clips.front().id;
+    if (const auto clip = m_project.editor.find("clip"); clip != m_project.editor.end() && clip->is_string() && m_project.findClip(clip->get<std::string>()))
+        m_currentClip = clip->get<std::string>();
+    if (const auto time = m_project.editor.find("time_s"); time != m_project.editor.end() && time->is_number() && currentClip())
+        m_time = std::clamp(time->get<double>(), 0.0, currentClip()->duration);
     m_undo.setClean();
 }
 
@@ -143,6 +151,8 @@ std::optional<Error> Document::save(const QString& path)
     for (int d = 0; d < m_model->dofCount(); ++d)
         pose[m_model->joints[m_model->dofJoints[d]].name] = m_q[d];
     m_project.editor["configuration"] = pose;
+    m_project.editor["clip"] = m_currentClip;
+    m_project.editor["time_s"] = m_time;
     if (auto error = saveProject(target.toStdString(), *m_model, m_project))
         return error;
     const QString absolute = QFileInfo(target).absoluteFilePath();
@@ -152,6 +162,28 @@ std::optional<Error> Document::save(const QString& path)
     }
     m_undo.setClean();
     return std::nullopt;
+}
+
+std::optional<Error> Document::saveCopy(const QString& path, const nlohmann::json& editorExtra) const
+{
+    Project copy = m_project;
+    nlohmann::json pose = nlohmann::json::object();
+    for (int d = 0; d < m_model->dofCount(); ++d)
+        pose[m_model->joints[m_model->dofJoints[d]].name] = m_q[d];
+    copy.editor["configuration"] = pose;
+    copy.editor["clip"] = m_currentClip;
+    copy.editor["time_s"] = m_time;
+    for (const auto& [key, value] : editorExtra.items())
+        copy.editor[key] = value;
+    return saveProject(path.toStdString(), *m_model, copy);
+}
+
+void Document::adoptRecovered(const QString& originalPath)
+{
+    m_path = originalPath.isEmpty() ? QString() : QFileInfo(originalPath).absoluteFilePath();
+    m_project.editor.erase("recovery");
+    m_undo.resetClean();
+    emit fileChanged();
 }
 
 void Document::selectLink(int link)
@@ -174,7 +206,7 @@ void Document::selectTask(const std::string& id)
 
 DocumentState Document::state() const
 {
-    return DocumentState{m_project.stack, m_q, m_project.anchorLink, m_project.anchorInWorld};
+    return DocumentState{m_project.stack, m_project.clips, m_q, m_project.anchorLink, m_project.anchorInWorld};
 }
 
 void Document::applyState(const DocumentState& state)
@@ -185,6 +217,16 @@ void Document::applyState(const DocumentState& state)
                         state.stack.options.locked != m_project.stack.options.locked ||
                         state.stack.options.jointWeights != m_project.stack.options.jointWeights;
     m_project.stack = state.stack;
+    m_project.clips = state.clips;
+    ++m_revision;
+    if (!m_project.findClip(m_currentClip))
+        m_currentClip = m_project.clips.empty() ? std::string() : m_project.clips.front().id;
+    if (const Clip* clip = currentClip()) {
+        m_time = std::clamp(m_time, 0.0, clip->duration);
+        std::erase_if(m_selectedKeys, [&](const std::string& id) { return !clip->findKeyframe(id); });
+    } else {
+        m_selectedKeys.clear();
+    }
     m_project.anchorLink = state.anchorLink;
     m_project.anchorInWorld = state.anchorInWorld;
     m_anchor.link = std::max(0, m_model->findLink(state.anchorLink));
@@ -196,6 +238,7 @@ void Document::applyState(const DocumentState& state)
     if (stackChanged)
         emit this->stackChanged();
     emit configurationChanged();
+    emit clipsChanged();
 }
 
 void Document::updateKinematics()
@@ -277,7 +320,9 @@ void Document::moveTarget(const std::string& taskId, const Eigen::Vector3d& targ
         return;
     task->targetPosition = targetInBase;
     const QString text = tr("Move %1").arg(QString::fromStdString(task->name.empty() ? task->id : task->name));
-    pushState(text, solvedState(std::move(next)), MoveTargetKind, dragId);
+    next = solvedState(std::move(next));
+    recordKey(next);
+    pushState(text, std::move(next), MoveTargetKind, dragId);
 }
 
 void Document::rotateTarget(const std::string& taskId, const Eigen::Quaterniond& orientationInBase, int dragId)
@@ -290,7 +335,9 @@ void Document::rotateTarget(const std::string& taskId, const Eigen::Quaterniond&
         task->kind = TaskKind::Pose;
     task->targetOrientation = orientationInBase.normalized();
     const QString text = tr("Move %1").arg(QString::fromStdString(task->name.empty() ? task->id : task->name));
-    pushState(text, solvedState(std::move(next)), MoveTargetKind, dragId);
+    next = solvedState(std::move(next));
+    recordKey(next);
+    pushState(text, std::move(next), MoveTargetKind, dragId);
 }
 
 std::string Document::grabLink(int link, const Eigen::Vector3d& pointInLink, int dragId)
@@ -467,6 +514,7 @@ void Document::setJointValue(int dof, double value, bool resolve, int dragId)
             emit solved();
         }
     }
+    recordKey(next);
     pushState(text, std::move(next), JointValueKind, dragId);
 }
 
@@ -548,7 +596,357 @@ void Document::setPose(const Eigen::VectorXd& q, const QString& text)
             break;
         }
     }
+    recordKey(next);
     pushState(text, std::move(next));
+}
+
+// ---- clips and time -------------------------------------------------------------------------
+
+Keyframe keyOf(const TaskStack& stack, const Eigen::VectorXd& q)
+{
+    Keyframe key;
+    key.q = q;
+    for (const Task& task : stack.tasks) {
+        if (task.kind == TaskKind::LoopClosure)
+            continue;
+        key.targets[task.id] = targetOf(task);
+        if (task.enabled)
+            key.activeTasks.push_back(task.id);
+    }
+    std::sort(key.activeTasks.begin(), key.activeTasks.end());
+    return key;
+}
+
+const Clip* Document::currentClip() const
+{
+    return m_project.findClip(m_currentClip);
+}
+
+Clip* Document::currentClip(DocumentState& state) const
+{
+    for (Clip& clip : state.clips)
+        if (clip.id == m_currentClip)
+            return &clip;
+    return nullptr;
+}
+
+void Document::setCurrentClip(const std::string& id)
+{
+    if (id == m_currentClip || !m_project.findClip(id))
+        return;
+    m_currentClip = id;
+    m_selectedKeys.clear();
+    emit keySelectionChanged();
+    setCurrentTime(0.0);
+}
+
+void Document::setAutoKey(bool on)
+{
+    m_autoKey = on;
+}
+
+void Document::selectKeys(std::vector<std::string> ids)
+{
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    if (ids == m_selectedKeys)
+        return;
+    m_selectedKeys = std::move(ids);
+    emit keySelectionChanged();
+}
+
+Document::Evaluation Document::evaluate(const Clip& clip, double time)
+{
+    Evaluation evaluation;
+    evaluation.stack = stack();
+    evaluation.q = m_q;
+    if (clip.keyframes.empty())
+        return evaluation;
+    time = std::clamp(time, 0.0, clip.duration);
+    applyKeyframes(clip, time, stack(), evaluation.stack);
+    sampleJointSpace(clip, time, evaluation.q);
+    if (evaluation.q.size() != m_model->dofCount()) {
+        evaluation.q = m_q;
+        return evaluation;
+    }
+    if (solvedAt(clip, time)) {
+        // the same stack the bake solves, seeded with the joint-space interpolation
+        SolverOptions options = solverOptions();
+        options.timeBudgetMs = std::min(options.timeBudgetMs, 30.0);
+        if (auto result = m_solver.solve(evaluation.stack, evaluation.q, options)) {
+            evaluation.q = result->q;
+            evaluation.solved = true;
+            m_lastSolve = std::move(result.value());
+            emit solved();
+        }
+    }
+    return evaluation;
+}
+
+void Document::setCurrentTime(double time)
+{
+    const Clip* clip = currentClip();
+    if (!clip || !std::isfinite(time))
+        return;
+    m_time = std::clamp(time, 0.0, clip->duration);
+    if (!clip->keyframes.empty()) {
+        Evaluation evaluation = evaluate(*clip, m_time);
+        m_project.stack.stack = std::move(evaluation.stack);
+        m_q = std::move(evaluation.q);
+        updateKinematics();
+        emit targetsChanged();
+        emit configurationChanged();
+    }
+    emit timeChanged();
+}
+
+void Document::recordKey(DocumentState& state) const
+{
+    Clip* clip = currentClip(state);
+    if (!clip)
+        return;
+    Keyframe* key = nullptr;
+    if (m_autoKey) {
+        key = &clip->setKeyframe(m_time, state.q); // a new key takes the interpolation of the one before
+    } else if (m_selectedKeys.size() == 1) {
+        key = clip->findKeyframe(m_selectedKeys.front());
+    }
+    if (!key)
+        return;
+    Keyframe recorded = keyOf(state.stack.stack, state.q);
+    key->q = recorded.q;
+    key->targets = std::move(recorded.targets);
+    key->activeTasks = std::move(recorded.activeTasks);
+}
+
+void Document::pushClipEdit(const QString& text, DocumentState after, int kind, int dragId)
+{
+    pushState(text, std::move(after), kind, dragId);
+}
+
+std::string Document::addClip(const std::string& name)
+{
+    DocumentState next = state();
+    Clip clip;
+    clip.id = m_project.freshClipId();
+    clip.name = name.empty() ? clip.id : name;
+    Keyframe key = keyOf(stack(), m_q);
+    key.id = clip.freshKeyframeId();
+    clip.keyframes.push_back(std::move(key));
+    next.clips.push_back(clip);
+    pushClipEdit(tr("Add clip %1").arg(QString::fromStdString(clip.name)), std::move(next));
+    setCurrentClip(clip.id);
+    return clip.id;
+}
+
+void Document::renameClip(const std::string& id, const std::string& name)
+{
+    DocumentState next = state();
+    for (Clip& clip : next.clips) {
+        if (clip.id == id && !name.empty() && clip.name != name) {
+            clip.name = name;
+            pushClipEdit(tr("Rename clip %1").arg(QString::fromStdString(name)), std::move(next));
+            return;
+        }
+    }
+}
+
+std::string Document::duplicateClip(const std::string& id)
+{
+    const Clip* original = m_project.findClip(id);
+    if (!original)
+        return {};
+    DocumentState next = state();
+    Clip copy = *original;
+    copy.id = m_project.freshClipId();
+    copy.name = original->name + " copy";
+    next.clips.push_back(copy);
+    pushClipEdit(tr("Duplicate clip %1").arg(QString::fromStdString(original->name)), std::move(next));
+    setCurrentClip(copy.id);
+    return copy.id;
+}
+
+void Document::removeClip(const std::string& id)
+{
+    DocumentState next = state();
+    const auto it = std::find_if(next.clips.begin(), next.clips.end(), [&](const Clip& c) { return c.id == id; });
+    if (it == next.clips.end())
+        return;
+    const QString text = tr("Delete clip %1").arg(QString::fromStdString(it->name));
+    next.clips.erase(it);
+    pushClipEdit(text, std::move(next));
+    emit timeChanged();
+}
+
+void Document::setClipTiming(const std::string& id, double duration, double frameRate, double speed, bool loop, const QString& text)
+{
+    if (!(duration > 0.0) || !(frameRate > 0.0) || !(speed > 0.0) || !std::isfinite(duration) || !std::isfinite(frameRate) || !std::isfinite(speed))
+        return;
+    DocumentState next = state();
+    for (Clip& clip : next.clips) {
+        if (clip.id != id)
+            continue;
+        if (clip.duration == duration && clip.frameRate == frameRate && clip.speed == speed && clip.loop == loop)
+            return;
+        // keys past a shortened end move onto it (the last one wins)
+        const double latest = clip.keyframes.empty() ? 0.0 : clip.keyframes.back().time;
+        if (duration < latest)
+            duration = latest;
+        clip.duration = duration;
+        clip.frameRate = frameRate;
+        clip.speed = speed;
+        clip.loop = loop;
+        pushClipEdit(text.isEmpty() ? tr("Clip timing") : text, std::move(next));
+        return;
+    }
+}
+
+void Document::setClipSpeed(const std::string& id, double speed, const QString& text)
+{
+    if (const Clip* clip = m_project.findClip(id))
+        setClipTiming(id, clip->duration, clip->frameRate, speed, clip->loop, text);
+}
+
+std::string Document::addKey(double time)
+{
+    DocumentState next = state();
+    Clip* clip = currentClip(next);
+    if (!clip || !std::isfinite(time))
+        return {};
+    time = std::clamp(time, 0.0, clip->duration);
+    Keyframe recorded = keyOf(next.stack.stack, next.q);
+    Keyframe* key = clip->keyframeAt(time);
+    if (!key) {
+        // a new key takes the interpolation of the segment it splits (setKeyframe: of the key
+        // before it; the first key: of the one after it)
+        key = &clip->setKeyframe(time, next.q);
+        if (key == &clip->keyframes.front() && clip->keyframes.size() > 1) {
+            key->interpolation = clip->keyframes[1].interpolation;
+            key->space = clip->keyframes[1].space;
+        }
+    }
+    key->q = recorded.q;
+    key->targets = std::move(recorded.targets);
+    key->activeTasks = std::move(recorded.activeTasks);
+    const std::string id = key->id;
+    pushClipEdit(tr("Key at %1 s").arg(time, 0, 'f', 3), std::move(next));
+    selectKeys({id});
+    return id;
+}
+
+void Document::removeKeys(const std::vector<std::string>& ids)
+{
+    DocumentState next = state();
+    Clip* clip = currentClip(next);
+    if (!clip || ids.empty())
+        return;
+    const auto before = clip->keyframes.size();
+    std::erase_if(clip->keyframes, [&](const Keyframe& key) { return std::find(ids.begin(), ids.end(), key.id) != ids.end(); });
+    if (clip->keyframes.size() == before)
+        return;
+    const int removed = int(before - clip->keyframes.size());
+    pushClipEdit(removed == 1 ? tr("Delete key") : tr("Delete %1 keys").arg(removed), std::move(next));
+    selectKeys({});
+}
+
+void Document::moveKeys(const std::vector<std::string>& ids, double delta, int dragId)
+{
+    DocumentState next = state();
+    Clip* clip = currentClip(next);
+    if (!clip || ids.empty() || !std::isfinite(delta))
+        return;
+    const auto moving = [&](const Keyframe& key) { return std::find(ids.begin(), ids.end(), key.id) != ids.end(); };
+    // the whole selection moves together and stops at the clip's ends
+    double earliest = clip->duration, latest = 0.0;
+    for (const Keyframe& key : clip->keyframes) {
+        if (moving(key)) {
+            earliest = std::min(earliest, key.time);
+            latest = std::max(latest, key.time);
+        }
+    }
+    if (earliest > latest)
+        return;
+    delta = std::clamp(delta, -earliest, clip->duration - latest);
+    for (Keyframe& key : clip->keyframes)
+        if (moving(key))
+            key.time += delta;
+    std::stable_sort(clip->keyframes.begin(), clip->keyframes.end(), [](const Keyframe& a, const Keyframe& b) { return a.time < b.time; });
+    for (std::size_t i = 1; i < clip->keyframes.size(); ++i)
+        if (clip->keyframes[i].time - clip->keyframes[i - 1].time < 1e-9)
+            return; // two keys would share a time: the move stops short of it
+    pushClipEdit(ids.size() == 1 ? tr("Move key") : tr("Move %1 keys").arg(ids.size()), std::move(next), MoveKeysKind, dragId);
+}
+
+void Document::setKeyTime(const std::string& id, double time)
+{
+    const Clip* clip = currentClip();
+    const Keyframe* key = clip ? clip->findKeyframe(id) : nullptr;
+    if (key)
+        moveKeys({id}, time - key->time);
+}
+
+void Document::setKeyInterpolation(const std::vector<std::string>& ids, Interpolation interpolation)
+{
+    DocumentState next = state();
+    Clip* clip = currentClip(next);
+    if (!clip)
+        return;
+    bool changed = false;
+    for (Keyframe& key : clip->keyframes) {
+        if (std::find(ids.begin(), ids.end(), key.id) != ids.end() && key.interpolation != interpolation) {
+            key.interpolation = interpolation;
+            changed = true;
+        }
+    }
+    if (changed)
+        pushClipEdit(tr("Interpolation %1").arg(QString::fromUtf8(toString(interpolation).data(), int(toString(interpolation).size()))), std::move(next));
+}
+
+void Document::setKeySpace(const std::vector<std::string>& ids, InterpolationSpace space)
+{
+    DocumentState next = state();
+    Clip* clip = currentClip(next);
+    if (!clip)
+        return;
+    bool changed = false;
+    for (Keyframe& key : clip->keyframes) {
+        if (std::find(ids.begin(), ids.end(), key.id) != ids.end() && key.space != space) {
+            key.space = space;
+            changed = true;
+        }
+    }
+    if (changed)
+        pushClipEdit(space == InterpolationSpace::Task ? tr("Interpolate in task space") : tr("Interpolate in joint space"), std::move(next));
+}
+
+std::vector<std::string> Document::pasteKeys(const std::vector<Keyframe>& keys, double time, const QString& text)
+{
+    DocumentState next = state();
+    Clip* clip = currentClip(next);
+    std::vector<std::string> ids;
+    if (!clip || keys.empty() || !std::isfinite(time))
+        return ids;
+    const double first = keys.front().time;
+    for (const Keyframe& source : keys) {
+        if (source.q.size() != m_model->dofCount())
+            continue;
+        const double at = time + (source.time - first);
+        if (at < -1e-9 || at > clip->duration + 1e-9)
+            continue;
+        Keyframe copy = source;
+        copy.time = std::clamp(at, 0.0, clip->duration);
+        std::erase_if(clip->keyframes, [&](const Keyframe& key) { return std::abs(key.time - copy.time) < 1e-9; });
+        copy.id = clip->freshKeyframeId();
+        const auto position = std::upper_bound(clip->keyframes.begin(), clip->keyframes.end(), copy.time,
+                                               [](double t, const Keyframe& key) { return t < key.time; });
+        ids.push_back(copy.id);
+        clip->keyframes.insert(position, std::move(copy));
+    }
+    if (ids.empty())
+        return ids;
+    pushClipEdit(text.isEmpty() ? tr("Paste %1 key(s)").arg(ids.size()) : text, std::move(next));
+    selectKeys(ids);
+    return ids;
 }
 
 } // namespace marionette::editor

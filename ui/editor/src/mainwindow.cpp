@@ -1,11 +1,20 @@
 #include "marionette/editor/mainwindow.hpp"
 
+#include "marionette/editor/analysis.hpp"
+#include "marionette/editor/autosave.hpp"
+#include "marionette/editor/curves.hpp"
 #include "marionette/editor/document.hpp"
+#include "marionette/editor/exportdialog.hpp"
 #include "marionette/editor/panels.hpp"
+#include "marionette/editor/timeline.hpp"
 #include "marionette/editor/viewport.hpp"
 
+#include <marionette/kinematics.hpp>
+
 #include <QAction>
+#include <QActionGroup>
 #include <QApplication>
+#include <QCheckBox>
 #include <QClipboard>
 #include <QCloseEvent>
 #include <QCoreApplication>
@@ -16,6 +25,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHeaderView>
+#include <QInputDialog>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QLabel>
@@ -23,6 +33,7 @@
 #include <QMessageBox>
 #include <QMimeData>
 #include <QProgressBar>
+#include <QPushButton>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTableWidget>
@@ -42,6 +53,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_viewport(new Vi
     setObjectName(QStringLiteral("MainWindow"));
     setCentralWidget(m_viewport);
     setAcceptDrops(true);
+    m_analysis = new ClipAnalysis(this);
+    m_autoSave = new AutoSave(this);
+    connect(m_autoSave, &AutoSave::written, this, [this](const QString& path) {
+        statusBar()->showMessage(tr("Recovery copy written to %1").arg(QDir::toNativeSeparators(path)), 3000);
+    });
+    connect(m_autoSave, &AutoSave::failed, this, [this](const QString& message) {
+        statusBar()->showMessage(tr("Cannot write the recovery copy: %1").arg(message), 10000);
+    });
     createDocks();
     createActions();
 
@@ -127,8 +146,19 @@ void MainWindow::createDocks()
     QDockWidget* solver = dock(tr("Solver"), QStringLiteral("SolverDock"), m_solverPanel, Qt::RightDockWidgetArea);
     tabifyDockWidget(properties, solver);
     properties->raise();
+    m_timelinePanel = new TimelinePanel(this);
+    m_timelinePanel->setAnalysis(m_analysis);
+    m_curvePanel = new CurvePanel(this);
+    m_curvePanel->setAnalysis(m_analysis);
+    QDockWidget* timeline = dock(tr("Timeline"), QStringLiteral("TimelineDock"), m_timelinePanel, Qt::BottomDockWidgetArea);
+    QDockWidget* curves = dock(tr("Curves"), QStringLiteral("CurvesDock"), m_curvePanel, Qt::BottomDockWidgetArea);
+    splitDockWidget(timeline, curves, Qt::Vertical);
+    // the side docks reach down to the bottom; the timeline spans the viewport's width
+    setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
     resizeDocks({robot, tasks}, {300, 300}, Qt::Vertical);
     resizeDocks({robot, joints}, {320, 420}, Qt::Horizontal);
+    resizeDocks({timeline, curves}, {110, 170}, Qt::Vertical);
 }
 
 void MainWindow::createActions()
@@ -160,6 +190,13 @@ void MainWindow::createActions()
         const QString folder = QFileDialog::getExistingDirectory(this, tr("Add a package root for package:// URIs"));
         if (!folder.isEmpty())
             setPackagePaths(m_packagePaths + QStringList{folder});
+    });
+    action(file, tr("&Autosave Interval…"), QKeySequence(), [this] {
+        bool ok = false;
+        const int seconds = QInputDialog::getInt(this, tr("Autosave"), tr("Write a recovery copy every (seconds, 0 = only after bursts of edits):"),
+                                                 m_autoSave->interval(), 0, 3600, 10, &ok);
+        if (ok)
+            m_autoSave->setInterval(seconds);
     });
     file->addSeparator();
     action(file, tr("&Quit"), QKeySequence::Quit, [this] { close(); });
@@ -206,7 +243,9 @@ void MainWindow::createActions()
     toggle(tr("&Joint Axes"), QKeySequence(Qt::Key_J), &ViewportOptions::showJointAxes);
     toggle(tr("Link &Frames"), QKeySequence(Qt::Key_L), &ViewportOptions::showLinkFrames);
     toggle(tr("Link &Names"), QKeySequence(Qt::Key_N), &ViewportOptions::showLinkNames);
+    toggle(tr("Translate / Rotate &Gizmo"), QKeySequence(), &ViewportOptions::showGizmo);
     m_viewMenu->addSeparator();
+    createAnimationMenu();
 
     QMenu* robot = menuBar()->addMenu(tr("&Robot"));
     QAction* pinAction = action(robot, tr("&Pin Selected Link"), QKeySequence(Qt::Key_P), [this] {
@@ -237,7 +276,12 @@ void MainWindow::createActions()
                                     "Esc aborts a drag; P pins the selected link, Shift+P its position only, Alt+P unpins; Ctrl+K makes it the anchor.<br>"
                                     "<b>Edit</b>: Ctrl+Z undo, Ctrl+Shift+Z redo, M mirror, Ctrl+0 zero pose, Ctrl+R rest pose, "
                                     "Ctrl+Shift+C / Ctrl+Shift+V copy / paste the pose.<br>"
-                                    "<b>Show</b>: C centre of mass, T targets, J joint axes, L link frames, N link names."));
+                                    "<b>Show</b>: C centre of mass, T targets, J joint axes, L link frames, N link names, "
+                                    "W / E the translate / rotate gizmo, G onion skin, Shift+G effector paths.<br>"
+                                    "<b>Animate</b>: Space play / pause, Shift+Space stop, comma / period previous / next frame, "
+                                    "[ / ] previous / next key, K key the pose, Shift+K auto-key, I / O play range start / end, Alt+O clear it, "
+                                    "Ctrl+E export; on the timeline: drag keys, Shift or Ctrl to add to the selection, drag on the track to "
+                                    "box-select, Delete, Ctrl+C / Ctrl+V / Ctrl+D copy / paste / duplicate keys, right-click for interpolation."));
     });
     action(help, tr("&About Marionette"), QKeySequence(), [this] {
         QMessageBox::about(this, tr("About Marionette"),
@@ -289,6 +333,7 @@ bool MainWindow::openFile(const QString& path)
             }
         }
     }
+    m_autoSave->discard(); // the document it replaces was saved or its changes discarded
     if (document->robotChanges().changed)
         statusBar()->showMessage(tr("The robot changed since the project was saved: %1").arg(QString::fromStdString(document->robotChanges().summary())), 15000);
     setDocument(std::move(document));
@@ -305,6 +350,10 @@ void MainWindow::setDocument(std::unique_ptr<Document> document)
     m_robotPanel->setDocument(nullptr);
     m_propertiesPanel->setDocument(nullptr);
     m_solverPanel->setDocument(nullptr);
+    m_timelinePanel->setDocument(nullptr);
+    m_curvePanel->setDocument(nullptr);
+    m_analysis->setDocument(nullptr);
+    m_autoSave->setDocument(nullptr);
     m_document = std::move(document);
     Document* current = m_document.get();
     m_viewport->setDocument(current);
@@ -313,7 +362,16 @@ void MainWindow::setDocument(std::unique_ptr<Document> document)
     m_robotPanel->setDocument(current);
     m_propertiesPanel->setDocument(current);
     m_solverPanel->setDocument(current);
+    m_timelinePanel->setDocument(current);
+    m_curvePanel->setDocument(current);
+    m_analysis->setDocument(current);
+    m_autoSave->setDocument(current);
+    m_viewport->setGhosts({});
+    m_viewport->setPaths({});
     if (current) {
+        connect(current, &Document::timeChanged, this, &MainWindow::updateOnionSkin);
+        connect(current, &Document::clipsChanged, this, &MainWindow::updateOnionSkin);
+        connect(current, &Document::selectionChanged, this, &MainWindow::updateOnionSkin);
         m_mirror = detectMirrorMap(current->model());
         QUndoStack* undo = current->undoStack();
         connect(undo, &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
@@ -338,6 +396,7 @@ bool MainWindow::save()
         showError(tr("Cannot save"), QString::fromStdString(error->message()));
         return false;
     }
+    m_autoSave->discard();
     statusBar()->showMessage(tr("Saved %1").arg(m_document->filePath()), 4000);
     return true;
 }
@@ -353,6 +412,7 @@ bool MainWindow::saveAs(const QString& path)
         return false;
     if (!target.endsWith(QLatin1String(".marionette")))
         target += QLatin1String(".marionette");
+    m_autoSave->discard(); // the recovery file of the old name
     if (auto error = m_document->save(target)) {
         showError(tr("Cannot save"), QString::fromStdString(error->message()));
         return false;
@@ -513,6 +573,8 @@ void MainWindow::closeEvent(QCloseEvent* event)
     QSettings settings;
     settings.setValue(QStringLiteral("geometry"), saveGeometry());
     settings.setValue(QStringLiteral("windowState"), saveState());
+    m_timelinePanel->playback()->pause();
+    m_autoSave->discard(); // a clean exit leaves nothing to recover
     event->accept();
 }
 
@@ -530,6 +592,231 @@ void MainWindow::dropEvent(QDropEvent* event)
         const QString path = urls.first().toLocalFile();
         QMetaObject::invokeMethod(this, [this, path] { openFile(path); }, Qt::QueuedConnection);
     }
+}
+
+// ---- animation ------------------------------------------------------------------------------
+
+void MainWindow::createAnimationMenu()
+{
+    QMenu* menu = menuBar()->addMenu(tr("&Animation"));
+    // playing draws as a drag does: fluid first, full quality when it stops
+    connect(m_timelinePanel->playback(), &Playback::stateChanged, this, [this] { m_viewport->setInteractive(m_timelinePanel->playback()->isPlaying()); });
+    const auto action = [this, menu](const QString& text, const QKeySequence& shortcut, auto&& slot) {
+        QAction* a = menu->addAction(text);
+        a->setShortcut(shortcut);
+        connect(a, &QAction::triggered, this, slot);
+        return a;
+    };
+    Playback* playback = m_timelinePanel->playback();
+    action(tr("&Play / Pause"), QKeySequence(Qt::Key_Space), [playback] { playback->togglePlay(); });
+    action(tr("&Stop"), QKeySequence(Qt::SHIFT | Qt::Key_Space), [playback] { playback->stop(); });
+    action(tr("Previous &Frame"), QKeySequence(Qt::Key_Comma), [playback] { playback->stepFrame(-1); });
+    action(tr("&Next Frame"), QKeySequence(Qt::Key_Period), [playback] { playback->stepFrame(1); });
+    action(tr("Previous &Key"), QKeySequence(Qt::Key_BracketLeft), [playback] { playback->stepKey(-1); });
+    action(tr("Next K&ey"), QKeySequence(Qt::Key_BracketRight), [playback] { playback->stepKey(1); });
+    menu->addSeparator();
+    action(tr("&Key the Pose"), QKeySequence(Qt::Key_K), [this] {
+        if (m_document && m_document->currentClip())
+            m_document->addKey(m_timelinePanel->view()->snap(m_document->currentTime()));
+    });
+    QAction* autoKey = menu->addAction(tr("&Auto-key"));
+    autoKey->setCheckable(true);
+    autoKey->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_K));
+    connect(autoKey, &QAction::toggled, this, [this](bool on) {
+        if (auto* box = m_timelinePanel->findChild<QCheckBox*>(QStringLiteral("autoKey")))
+            box->setChecked(on);
+    });
+    if (auto* box = m_timelinePanel->findChild<QCheckBox*>(QStringLiteral("autoKey")))
+        connect(box, &QCheckBox::toggled, autoKey, &QAction::setChecked);
+    action(tr("Delete Selected Keys"), QKeySequence(), [this] { m_timelinePanel->view()->deleteKeys(); });
+    menu->addSeparator();
+    action(tr("Play Range &Start Here"), QKeySequence(Qt::Key_I), [this, playback] {
+        if (m_document && m_document->currentClip())
+            playback->setRange(std::pair{m_document->currentTime(), playback->range() ? playback->range()->second : m_document->currentClip()->duration});
+    });
+    action(tr("Play Range &End Here"), QKeySequence(Qt::Key_O), [this, playback] {
+        if (m_document && m_document->currentClip())
+            playback->setRange(std::pair{playback->range() ? playback->range()->first : 0.0, m_document->currentTime()});
+    });
+    action(tr("&Clear Play Range"), QKeySequence(Qt::ALT | Qt::Key_O), [playback] { playback->setRange(std::nullopt); });
+    menu->addSeparator();
+    QMenu* onion = menu->addMenu(tr("&Onion Skin"));
+    auto* group = new QActionGroup(this);
+    std::vector<std::pair<QAction*, OnionSkin>> modes;
+    for (const auto& [text, mode, key] : {std::tuple{tr("&Off"), OnionSkin::Off, QKeySequence()},
+                                          std::tuple{tr("Neighbouring &Keys"), OnionSkin::Keys, QKeySequence(Qt::Key_G)},
+                                          std::tuple{tr("±N &Frames"), OnionSkin::Frames, QKeySequence()}}) {
+        QAction* a = onion->addAction(text);
+        a->setCheckable(true);
+        a->setChecked(mode == m_onionSkin);
+        a->setShortcut(key);
+        a->setActionGroup(group);
+        modes.emplace_back(a, mode);
+    }
+    for (const auto& [a, mode] : modes) {
+        const OnionSkin chosen = mode;
+        connect(a, &QAction::triggered, this, [this, chosen, modes] {
+            // G switches the key ghosts on and off
+            setOnionSkin(chosen == OnionSkin::Keys && m_onionSkin == OnionSkin::Keys ? OnionSkin::Off : chosen, m_onionFrames);
+            for (const auto& [other, otherMode] : modes)
+                other->setChecked(otherMode == m_onionSkin);
+        });
+    }
+    onion->addSeparator();
+    onion->addAction(tr("Frames…"), this, [this] {
+        bool ok = false;
+        const int frames = QInputDialog::getInt(this, tr("Onion skin"), tr("Ghosts this many frames before and after the current time:"), m_onionFrames, 1,
+                                                30, 1, &ok);
+        if (ok)
+            setOnionSkin(OnionSkin::Frames, frames);
+    });
+    QAction* paths = menu->addAction(tr("Effector &Paths"));
+    paths->setCheckable(true);
+    paths->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_G));
+    connect(paths, &QAction::toggled, this, &MainWindow::setShowPaths);
+    menu->addSeparator();
+    action(tr("Fix &Timing"), QKeySequence(), [this] { m_timelinePanel->fixTiming(); });
+    action(tr("E&xport Trajectory…"), QKeySequence(Qt::CTRL | Qt::Key_E), [this] { exportTrajectory(); });
+}
+
+void MainWindow::setOnionSkin(OnionSkin mode, int frames)
+{
+    m_onionSkin = mode;
+    m_onionFrames = std::clamp(frames, 1, 30);
+    updateOnionSkin();
+}
+
+void MainWindow::setShowPaths(bool on)
+{
+    m_showPaths = on;
+    updateOnionSkin();
+}
+
+void MainWindow::updateOnionSkin()
+{
+    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
+    if (!clip || clip->keyframes.empty()) {
+        m_viewport->setGhosts({});
+        m_viewport->setPaths({});
+        return;
+    }
+    const Model& model = m_document->model();
+    const auto latest = m_analysis->latest();
+    const bool baked = latest && latest->clipId == clip->id && latest->error.empty() && latest->baked.frameCount() > 0;
+    // the pose at a clip time: the background bake's frame when there is one, else the joint-space interpolation
+    const auto poseAt = [&](double time) -> Eigen::VectorXd {
+        time = std::clamp(time, 0.0, clip->duration);
+        if (baked) {
+            const BakedClip& b = latest->baked;
+            return b.positions.col(std::clamp(int(std::lround(time / b.speed * b.rate)), 0, b.frameCount() - 1));
+        }
+        Eigen::VectorXd q;
+        sampleJointSpace(*clip, time, q);
+        return q;
+    };
+    std::vector<Ghost> ghosts;
+    const double now = m_document->currentTime();
+    const Eigen::Vector4f before(0.45f, 0.65f, 1.0f, 0.3f), after(0.5f, 1.0f, 0.55f, 0.3f);
+    if (m_onionSkin == OnionSkin::Keys) {
+        const Keyframe* previous = nullptr;
+        const Keyframe* next = nullptr;
+        for (const Keyframe& key : clip->keyframes) {
+            if (key.time < now - 1e-9)
+                previous = &key;
+            else if (key.time > now + 1e-9 && !next)
+                next = &key;
+        }
+        if (previous)
+            ghosts.push_back({poseAt(previous->time), before});
+        if (next)
+            ghosts.push_back({poseAt(next->time), after});
+    } else if (m_onionSkin == OnionSkin::Frames) {
+        const double step = 1.0 / clip->frameRate;
+        for (int k = 1; k <= m_onionFrames; ++k) {
+            const float fade = 0.35f * float(m_onionFrames - k + 1) / float(m_onionFrames);
+            if (now - k * step >= -1e-9)
+                ghosts.push_back({poseAt(now - k * step), Eigen::Vector4f(before.x(), before.y(), before.z(), fade)});
+            if (now + k * step <= clip->duration + 1e-9)
+                ghosts.push_back({poseAt(now + k * step), Eigen::Vector4f(after.x(), after.y(), after.z(), fade)});
+        }
+    }
+    for (Ghost& ghost : ghosts)
+        if (ghost.q.size() != model.dofCount())
+            ghost.q = m_document->configuration();
+    m_viewport->setGhosts(std::move(ghosts));
+
+    std::vector<Path> paths;
+    const int link = m_document->selectedLink();
+    if (m_showPaths && link >= 0) {
+        // the effector's point: where its position task acts, else the link's origin
+        Eigen::Vector3d point = Eigen::Vector3d::Zero();
+        for (const Task& task : m_document->stack().tasks)
+            if (task.link == link && (task.kind == TaskKind::Position || task.kind == TaskKind::Pose))
+                point = task.pointInLink;
+        KinematicsData data(model);
+        Path path;
+        const int samples = std::clamp(int(clip->duration * clip->frameRate), 2, 400);
+        for (int i = 0; i <= samples; ++i) {
+            const Eigen::VectorXd q = poseAt(clip->duration * i / samples);
+            if (q.size() != model.dofCount())
+                continue;
+            forwardKinematics(model, data, q);
+            placeInWorld(model, data, m_document->anchor());
+            path.points.push_back(data.linkInWorld[link] * point);
+        }
+        paths.push_back(std::move(path));
+    }
+    m_viewport->setPaths(std::move(paths));
+}
+
+void MainWindow::exportTrajectory()
+{
+    if (!m_document || m_document->clips().empty()) {
+        showError(tr("Nothing to export"), tr("The project has no clip: add one on the timeline first."));
+        return;
+    }
+    ExportDialog dialog(*m_document, this);
+    dialog.exec();
+}
+
+bool MainWindow::offerRecovery()
+{
+    bool restored = false;
+    for (const QString& file : AutoSave::pendingRecoveries()) {
+        const QString original = AutoSave::originalOf(file);
+        const QString name = original.isEmpty() ? tr("an untitled project") : QFileInfo(original).fileName();
+        QMessageBox box(QMessageBox::Question, tr("Recover unsaved work"),
+                        tr("Marionette did not close cleanly last time. A recovery copy of %1 from %2 is there.\n\nRecover it?")
+                            .arg(name, QFileInfo(file).lastModified().toString(QStringLiteral("yyyy-MM-dd hh:mm:ss"))),
+                        QMessageBox::NoButton, this);
+        box.setObjectName(QStringLiteral("recoveryDialog"));
+        QPushButton* recover = box.addButton(tr("Recover"), QMessageBox::AcceptRole);
+        QPushButton* discard = box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+        box.addButton(tr("Later"), QMessageBox::RejectRole);
+        box.setDefaultButton(recover);
+        box.setDetailedText(file);
+        box.exec();
+        if (box.clickedButton() == discard) {
+            AutoSave::forget(file);
+            continue;
+        }
+        if (box.clickedButton() != recover || restored)
+            continue;
+        auto opened = Document::open(file, m_packagePaths);
+        if (!opened) {
+            showError(tr("Cannot recover %1").arg(name), QString::fromStdString(opened.error().message()));
+            continue;
+        }
+        std::unique_ptr<Document> document = std::move(opened.value());
+        document->adoptRecovered(original);
+        setDocument(std::move(document));
+        // the copy stays until the work is saved or discarded; from now on it is this document's
+        AutoSave::forget(file);
+        m_autoSave->writeNow();
+        statusBar()->showMessage(tr("Recovered %1: save it to keep the changes").arg(name), 10000);
+        restored = true;
+    }
+    return restored;
 }
 
 } // namespace marionette::editor

@@ -84,6 +84,7 @@ void TaskTree::setDocument(Document* document)
     m_document = document;
     if (m_document) {
         connect(m_document, &Document::stackChanged, this, &TaskTree::rebuild);
+        connect(m_document, &Document::targetsChanged, this, &TaskTree::rebuild);
         connect(m_document, &Document::solved, this, &TaskTree::rebuild);
         connect(m_document, &Document::selectionChanged, this, [this] {
             if (QTreeWidgetItem* item = taskItem(m_document->selectedTask()); item && item != currentItem()) {
@@ -584,7 +585,7 @@ void JointPanel::refreshLimits()
 
 RobotTreePanel::RobotTreePanel(QWidget* parent) : QTreeWidget(parent)
 {
-    setHeaderLabels({tr("Link"), tr("Joint")});
+    setHeaderLabels({tr("Link / joint"), tr("Type")});
     setContextMenuPolicy(Qt::CustomContextMenu);
     connect(this, &QTreeWidget::customContextMenuRequested, this, &RobotTreePanel::showMenu);
     connect(this, &QTreeWidget::currentItemChanged, this, [this](QTreeWidgetItem* item) {
@@ -605,7 +606,7 @@ void RobotTreePanel::setDocument(Document* document)
             m_updating = true;
             const int link = m_document->selectedLink();
             for (QTreeWidgetItemIterator it(this); *it; ++it)
-                if ((*it)->data(0, Qt::UserRole).toInt() == link)
+                if ((*it)->data(0, Qt::UserRole).toInt() == link && (*it)->data(1, Qt::UserRole).toBool())
                     setCurrentItem(*it);
             m_updating = false;
         });
@@ -617,22 +618,44 @@ void RobotTreePanel::rebuild()
     m_updating = true;
     clear();
     if (m_document) {
+        // links and the joints between them, as the URDF nests them: link → joint → child link
         const Model& model = m_document->model();
         std::vector<QTreeWidgetItem*> items(model.linkCount(), nullptr);
+        QFont jointFont = font();
+        jointFont.setItalic(true);
         for (int i = 0; i < model.linkCount(); ++i) {
             const Link& link = model.links[i];
-            auto* item = link.parentLink < 0 ? new QTreeWidgetItem(this) : new QTreeWidgetItem(items[link.parentLink]);
+            QTreeWidgetItem* parent = link.parentLink < 0 ? nullptr : items[link.parentLink];
+            if (link.parentJoint >= 0 && parent) {
+                const Joint& joint = model.joints[link.parentJoint];
+                auto* jointItem = new QTreeWidgetItem(parent);
+                jointItem->setText(0, QString::fromStdString(joint.name));
+                jointItem->setFont(0, jointFont);
+                QString detail = QString::fromStdString(std::string(toString(joint.type)));
+                if (joint.type == JointType::Revolute)
+                    detail += tr(", %1° … %2°").arg(joint.limits.lower * 180.0 / M_PI, 0, 'f', 0).arg(joint.limits.upper * 180.0 / M_PI, 0, 'f', 0);
+                else if (joint.type == JointType::Prismatic)
+                    detail += tr(", %1 … %2 mm").arg(joint.limits.lower * 1000.0, 0, 'f', 0).arg(joint.limits.upper * 1000.0, 0, 'f', 0);
+                jointItem->setText(1, detail);
+                jointItem->setToolTip(0, tr("joint %1: axis %2, %3, %4 (in its frame)")
+                                             .arg(QString::fromStdString(joint.name))
+                                             .arg(joint.axis.x(), 0, 'g', 3)
+                                             .arg(joint.axis.y(), 0, 'g', 3)
+                                             .arg(joint.axis.z(), 0, 'g', 3));
+                jointItem->setForeground(0, palette().color(QPalette::PlaceholderText));
+                jointItem->setData(0, Qt::UserRole, i); // choosing a joint selects the link it moves
+                parent = jointItem;
+            }
+            auto* item = parent ? new QTreeWidgetItem(parent) : new QTreeWidgetItem(this);
             QString label = QString::fromStdString(link.name);
             if (i == m_document->anchorLink())
                 label += tr("  ⚓");
             if (!m_document->pinOf(i).empty())
                 label += tr("  📌");
             item->setText(0, label);
-            if (link.parentJoint >= 0) {
-                const Joint& joint = model.joints[link.parentJoint];
-                item->setText(1, QStringLiteral("%1 (%2)").arg(QString::fromStdString(joint.name), QString::fromStdString(std::string(toString(joint.type)))));
-            }
+            item->setText(1, link.mass > 0.0 ? tr("%1 kg").arg(link.mass, 0, 'g', 3) : QString());
             item->setData(0, Qt::UserRole, i);
+            item->setData(1, Qt::UserRole, true); // a link row
             items[i] = item;
         }
         expandAll();
@@ -700,6 +723,43 @@ PropertiesPanel::PropertiesPanel(QWidget* parent)
         selection.axes = choices[std::size_t(index)];
         m_document->editTask(edited, tr("Axes of %1").arg(QString::fromStdString(task->id)));
     });
+
+    m_key = new QLabel(this);
+    m_key->setWordWrap(true);
+    form->addRow(tr("Key"), m_key);
+    m_keyTime = new QDoubleSpinBox(this);
+    m_keyTime->setRange(0.0, 3600.0);
+    m_keyTime->setDecimals(3);
+    m_keyTime->setSuffix(QStringLiteral(" s"));
+    m_keyTime->setKeyboardTracking(false);
+    m_keyTime->setToolTip(tr("The key's time, seconds of clip time"));
+    form->addRow(tr("Key time"), m_keyTime);
+    m_keyInterpolation = new QComboBox(this);
+    m_keyInterpolation->setObjectName(QStringLiteral("keyInterpolation"));
+    for (const Interpolation kind : {Interpolation::Step, Interpolation::Linear, Interpolation::Smooth, Interpolation::MinimumJerk}) {
+        const std::string_view name = toString(kind);
+        m_keyInterpolation->addItem(QString::fromUtf8(name.data(), int(name.size())).replace(QLatin1Char('_'), QLatin1Char(' ')), int(kind));
+    }
+    m_keyInterpolation->setToolTip(tr("How the values move on to the next key"));
+    form->addRow(tr("Interpolation"), m_keyInterpolation);
+    m_keySpace = new QComboBox(this);
+    m_keySpace->setObjectName(QStringLiteral("keySpace"));
+    m_keySpace->addItem(tr("joint space"), int(InterpolationSpace::Joint));
+    m_keySpace->addItem(tr("task space"), int(InterpolationSpace::Task));
+    m_keySpace->setToolTip(tr("Joint space interpolates the joint values; task space interpolates the targets and solves the whole body every frame"));
+    form->addRow(tr("Segment"), m_keySpace);
+    connect(m_keyTime, &QDoubleSpinBox::valueChanged, this, [this](double time) {
+        if (!m_updating && m_document && m_document->selectedKeys().size() == 1)
+            m_document->setKeyTime(m_document->selectedKeys().front(), time);
+    });
+    connect(m_keyInterpolation, &QComboBox::activated, this, [this](int index) {
+        if (!m_updating && m_document)
+            m_document->setKeyInterpolation(m_document->selectedKeys(), Interpolation(m_keyInterpolation->itemData(index).toInt()));
+    });
+    connect(m_keySpace, &QComboBox::activated, this, [this](int index) {
+        if (!m_updating && m_document)
+            m_document->setKeySpace(m_document->selectedKeys(), InterpolationSpace(m_keySpace->itemData(index).toInt()));
+    });
 }
 
 void PropertiesPanel::setDocument(Document* document)
@@ -711,8 +771,37 @@ void PropertiesPanel::setDocument(Document* document)
         connect(m_document, &Document::selectionChanged, this, &PropertiesPanel::refresh);
         connect(m_document, &Document::configurationChanged, this, &PropertiesPanel::refresh);
         connect(m_document, &Document::stackChanged, this, &PropertiesPanel::refresh);
+        connect(m_document, &Document::targetsChanged, this, &PropertiesPanel::refresh);
+        connect(m_document, &Document::keySelectionChanged, this, &PropertiesPanel::refreshKeys);
+        connect(m_document, &Document::clipsChanged, this, &PropertiesPanel::refreshKeys);
     }
     refresh();
+    refreshKeys();
+}
+
+void PropertiesPanel::refreshKeys()
+{
+    m_updating = true;
+    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
+    std::vector<const Keyframe*> keys;
+    if (clip)
+        for (const std::string& id : m_document->selectedKeys())
+            if (const Keyframe* key = clip->findKeyframe(id))
+                keys.push_back(key);
+    m_keyTime->setEnabled(keys.size() == 1);
+    m_keyInterpolation->setEnabled(!keys.empty());
+    m_keySpace->setEnabled(!keys.empty());
+    if (keys.empty()) {
+        m_key->setText(clip ? tr("none selected (click a key on the timeline)") : tr("no clip"));
+    } else {
+        m_key->setText(keys.size() == 1 ? tr("%1 of clip '%2'").arg(QString::fromStdString(keys.front()->id), QString::fromStdString(clip->name))
+                                        : tr("%1 keys selected").arg(keys.size()));
+        m_keyTime->setMaximum(clip->duration);
+        m_keyTime->setValue(keys.front()->time);
+        m_keyInterpolation->setCurrentIndex(m_keyInterpolation->findData(int(keys.front()->interpolation)));
+        m_keySpace->setCurrentIndex(m_keySpace->findData(int(keys.front()->space)));
+    }
+    m_updating = false;
 }
 
 void PropertiesPanel::refresh()

@@ -17,6 +17,8 @@
 
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace marionette::editor {
 
@@ -24,6 +26,7 @@ namespace marionette::editor {
 // configuration and the stack exactly.
 struct DocumentState {
     StackDocument stack;
+    std::vector<Clip> clips;
     Eigen::VectorXd q; // rad or m per degree of freedom
     std::string anchorLink;
     Eigen::Isometry3d anchorInWorld = Eigen::Isometry3d::Identity();
@@ -63,6 +66,12 @@ public:
 
     // Saves atomically to `path` (or the current file); the error names the file and the reason.
     std::optional<Error> save(const QString& path = QString());
+    // Writes the document to `path` as a project, atomically, without making it the document's
+    // file or marking it saved (recovery files); `editorExtra` joins the project's editor state.
+    std::optional<Error> saveCopy(const QString& path, const nlohmann::json& editorExtra = nlohmann::json::object()) const;
+    // After opening a recovery file: the document belongs to `originalPath` (empty: untitled)
+    // and holds changes that are not saved there.
+    void adoptRecovered(const QString& originalPath);
 
     // Selection: one link or −1, and one task id or empty.
     int selectedLink() const { return m_selectedLink; }
@@ -107,6 +116,60 @@ public:
     Eigen::VectorXd lowerLimits() const;
     Eigen::VectorXd upperLimits() const;
 
+    // ---- clips and time: the timeline's view of the document ----
+
+    const std::vector<Clip>& clips() const { return m_project.clips; }
+    const Clip* currentClip() const; // null when the project has no clip
+    const Clip* findClip(const std::string& id) const { return m_project.findClip(id); }
+    void setCurrentClip(const std::string& id);
+    double currentTime() const { return m_time; } // s, clip time of the current clip
+    // Moves the current time and shows the clip there: the interpolated targets, and the pose
+    // interpolated (joint-space segments) or solved for them (task-space segments). Not an edit:
+    // no undo entry, and the project's clips do not change.
+    void setCurrentTime(double time);
+    // With auto-key on, an edit of the pose keys it at the current time; otherwise it changes
+    // the selected key, if one is selected.
+    bool autoKey() const { return m_autoKey; }
+    void setAutoKey(bool on);
+    const std::vector<std::string>& selectedKeys() const { return m_selectedKeys; }
+    void selectKeys(std::vector<std::string> ids);
+    // Counts changes of the project's clips and stack: background work tagged with an older
+    // revision is stale.
+    int revision() const { return m_revision; }
+
+    // The pose and the targets a clip gives at clip time `time`.
+    struct Evaluation {
+        Eigen::VectorXd q;    // rad or m per degree of freedom
+        TaskStack stack;      // the interpolated targets and the tasks active there
+        bool solved = false;  // a task-space segment: q was solved for the targets
+    };
+    Evaluation evaluate(const Clip& clip, double time);
+
+    // ---- clip and key edits: each pushes one undo command ----
+
+    std::string addClip(const std::string& name); // with one key of the current pose at 0 s
+    void renameClip(const std::string& id, const std::string& name);
+    std::string duplicateClip(const std::string& id);
+    void removeClip(const std::string& id);
+    // Duration (s), timeline frame rate (Hz), playback speed factor and looping.
+    void setClipTiming(const std::string& id, double duration, double frameRate, double speed, bool loop, const QString& text = QString());
+    // Keys the current pose and targets at `time` on the current clip (replacing a key at that
+    // time, keeping its interpolation). Returns the key's id.
+    std::string addKey(double time);
+    void removeKeys(const std::vector<std::string>& ids);
+    // Moves keys by `delta` seconds, inside the clip and never onto another key; calls with the
+    // same non-zero `dragId` merge (one drag of the markers = one entry).
+    void moveKeys(const std::vector<std::string>& ids, double delta, int dragId = 0);
+    void setKeyTime(const std::string& id, double time);
+    void setKeyInterpolation(const std::vector<std::string>& ids, Interpolation interpolation);
+    void setKeySpace(const std::vector<std::string>& ids, InterpolationSpace space);
+    // Inserts copies of `keys` (fresh ids) with the first at `time` and the others at their
+    // offsets from it, replacing keys at the same times. Returns the new ids.
+    std::vector<std::string> pasteKeys(const std::vector<Keyframe>& keys, double time, const QString& text = QString());
+    // The current clip's time-scaling fix for velocity and acceleration limits: the speed
+    // factor becomes `speed`.
+    void setClipSpeed(const std::string& id, double speed, const QString& text);
+
     // Solves the stack from the current configuration with the editor's frame budget.
     Result<SolveResult> solveFrom(const StackDocument& stack, const Eigen::VectorXd& seed, double budgetMs = 30.0);
 
@@ -121,10 +184,14 @@ public:
 signals:
     void configurationChanged(); // joint values, hence link placements
     void stackChanged();         // tasks added, removed, reordered, retargeted or edited
+    void targetsChanged();       // the current time moved the targets and active tasks (no edit)
     void limitsChanged();        // soft limits, locks, weights
     void selectionChanged();
     void solved();               // lastSolve() has a new result
     void fileChanged();          // the file path changed (save as)
+    void clipsChanged();         // clips or keys added, removed, moved or edited
+    void timeChanged();          // the current time or clip
+    void keySelectionChanged();
 
 private:
     Document(LoadedProject loaded, QString path);
@@ -134,6 +201,10 @@ private:
     void pushState(const QString& text, DocumentState after, int mergeKind = 0, int dragId = 0);
     std::string freshTaskId(const std::string& stem) const;
     Task* findTask(DocumentState& state, const std::string& id);
+    Clip* currentClip(DocumentState& state) const;
+    // With a current clip: keys the state's pose (auto-key) or updates the selected key.
+    void recordKey(DocumentState& state) const;
+    void pushClipEdit(const QString& text, DocumentState after, int kind = 0, int dragId = 0);
 
     std::shared_ptr<const Model> m_model;
     Project m_project;
@@ -148,6 +219,14 @@ private:
     QUndoStack m_undo;
     int m_selectedLink = -1;
     std::string m_selectedTask;
+    std::string m_currentClip; // id
+    double m_time = 0.0;
+    bool m_autoKey = false;
+    std::vector<std::string> m_selectedKeys;
+    int m_revision = 0;
 };
+
+// A key holding the stack's targets and active tasks as they are in `stack`, with `q`.
+Keyframe keyOf(const TaskStack& stack, const Eigen::VectorXd& q);
 
 } // namespace marionette::editor

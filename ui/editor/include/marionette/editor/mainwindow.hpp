@@ -18,8 +18,12 @@ class QToolButton;
 
 namespace marionette::editor {
 
+class AutoSave;
+class ClipAnalysis;
+class CurvePanel;
 class Document;
 class JointPanel;
+class TimelinePanel;
 class PropertiesPanel;
 class RobotTreePanel;
 class SolverPanel;
@@ -46,11 +50,27 @@ public:
     TaskPanel* taskPanel() const { return m_taskPanel; }
     JointPanel* jointPanel() const { return m_jointPanel; }
     SolverPanel* solverPanel() const { return m_solverPanel; }
+    TimelinePanel* timelinePanel() const { return m_timelinePanel; }
+    CurvePanel* curvePanel() const { return m_curvePanel; }
+    PropertiesPanel* propertiesPanel() const { return m_propertiesPanel; }
+    ClipAnalysis* analysis() const { return m_analysis; }
+    AutoSave* autoSave() const { return m_autoSave; }
     QStringList packagePaths() const { return m_packagePaths; }
     void setPackagePaths(const QStringList& paths);
 
     // The bundled sample project (installed or in the source tree), empty when absent.
     static QString sampleProject();
+
+    // Recovery files a crash left behind: asks, for each, whether to restore it (as an unsaved
+    // document belonging to its project) or discard it. Returns whether one was restored.
+    bool offerRecovery();
+
+    // Onion skin: ghosts at the neighbouring keys, or at ±N frames around the current time.
+    enum class OnionSkin { Off, Keys, Frames };
+    void setOnionSkin(OnionSkin mode, int frames = 3);
+    void setShowPaths(bool on);
+    // The export dialog on the current clip.
+    void exportTrajectory();
 
     // Posing helpers, also on the Edit menu.
     void mirrorPose();
@@ -72,6 +92,8 @@ private:
     void addRecent(const QString& path);
     void showError(const QString& title, const QString& text);
     void editMirrorMapping();
+    void updateOnionSkin();
+    void createAnimationMenu();
 
     std::unique_ptr<Document> m_document;
     Viewport* m_viewport = nullptr;
@@ -80,6 +102,13 @@ private:
     RobotTreePanel* m_robotPanel = nullptr;
     PropertiesPanel* m_propertiesPanel = nullptr;
     SolverPanel* m_solverPanel = nullptr;
+    TimelinePanel* m_timelinePanel = nullptr;
+    CurvePanel* m_curvePanel = nullptr;
+    ClipAnalysis* m_analysis = nullptr;
+    AutoSave* m_autoSave = nullptr;
+    OnionSkin m_onionSkin = OnionSkin::Off;
+    int m_onionFrames = 3;
+    bool m_showPaths = false;
     QMenu* m_recentMenu = nullptr;
     QMenu* m_viewMenu = nullptr;
     QAction* m_undoAction = nullptr;

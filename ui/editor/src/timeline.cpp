@@ -1,0 +1,989 @@
+#include "marionette/editor/timeline.hpp"
+
+#include "marionette/editor/analysis.hpp"
+#include "marionette/editor/document.hpp"
+
+#include <marionette/solver.hpp>
+
+#include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QContextMenuEvent>
+#include <QDoubleSpinBox>
+#include <QFutureWatcher>
+#include <QHBoxLayout>
+#include <QHelpEvent>
+#include <QInputDialog>
+#include <QKeyEvent>
+#include <QLabel>
+#include <QMenu>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QProgressDialog>
+#include <QStyle>
+#include <QToolBar>
+#include <QToolButton>
+#include <QToolTip>
+#include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include <algorithm>
+#include <cmath>
+
+namespace marionette::editor {
+
+namespace {
+
+constexpr double Margin = 14.0;       // px left and right of the clip
+constexpr double MarkerRadius = 6.0;  // px
+
+QString seconds(double time)
+{
+    return QStringLiteral("%1 s").arg(time, 0, 'f', 3);
+}
+
+QColor interpolationColor(Interpolation interpolation)
+{
+    switch (interpolation) {
+    case Interpolation::Step: return QColor(170, 170, 170);
+    case Interpolation::Linear: return QColor(90, 160, 255);
+    case Interpolation::Smooth: return QColor(110, 210, 120);
+    case Interpolation::MinimumJerk: return QColor(200, 130, 255);
+    }
+    return Qt::white;
+}
+
+QString interpolationLabel(Interpolation interpolation)
+{
+    switch (interpolation) {
+    case Interpolation::Step: return QObject::tr("Step");
+    case Interpolation::Linear: return QObject::tr("Linear");
+    case Interpolation::Smooth: return QObject::tr("Smooth");
+    case Interpolation::MinimumJerk: return QObject::tr("Minimum jerk");
+    }
+    return {};
+}
+
+QString violationText(const Violation& v, double rate)
+{
+    const std::string_view kind = toString(v.kind);
+    return QObject::tr("%1 of %2 from %3 to %4 (playback): worst %5 %6 at %7, limit %8 %6")
+        .arg(QString::fromUtf8(kind.data(), int(kind.size())), QString::fromStdString(v.subject), seconds(v.startTime), seconds(v.endTime))
+        .arg(v.worstValue, 0, 'g', 4)
+        .arg(QString::fromStdString(v.unit))
+        .arg(seconds(v.worstFrame / rate))
+        .arg(v.limit, 0, 'g', 4);
+}
+
+} // namespace
+
+// ---- playback -------------------------------------------------------------------------------
+
+Playback::Playback(QObject* parent) : QObject(parent)
+{
+    m_timer.setInterval(15);
+    m_timer.setTimerType(Qt::PreciseTimer);
+    connect(&m_timer, &QTimer::timeout, this, &Playback::tick);
+}
+
+void Playback::setDocument(Document* document)
+{
+    pause();
+    m_document = document;
+    m_range.reset();
+    emit stateChanged();
+}
+
+void Playback::setSpeed(double speed)
+{
+    m_speed = std::clamp(speed, 0.1, 2.0);
+    emit stateChanged();
+}
+
+void Playback::setRange(std::optional<std::pair<double, double>> range)
+{
+    if (range && range->second < range->first)
+        std::swap(range->first, range->second);
+    if (range && range->second - range->first < 1e-6)
+        range.reset();
+    m_range = range;
+    emit stateChanged();
+}
+
+double Playback::rangeStart() const
+{
+    return m_range ? m_range->first : 0.0;
+}
+
+double Playback::rangeEnd() const
+{
+    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
+    const double end = clip ? clip->duration : 0.0;
+    return m_range ? std::min(m_range->second, end) : end;
+}
+
+void Playback::play()
+{
+    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
+    if (!clip || clip->keyframes.empty())
+        return;
+    m_time = m_document->currentTime();
+    if (m_time < rangeStart() || m_time >= rangeEnd() - 1e-9)
+        m_time = rangeStart();
+    m_direction = 1;
+    m_clock.start();
+    m_timer.start();
+    emit stateChanged();
+}
+
+void Playback::pause()
+{
+    if (!m_timer.isActive())
+        return;
+    m_timer.stop();
+    emit stateChanged();
+}
+
+void Playback::stop()
+{
+    m_timer.stop();
+    if (m_document)
+        m_document->setCurrentTime(rangeStart());
+    emit stateChanged();
+}
+
+void Playback::tick()
+{
+    const double elapsed = m_clock.nsecsElapsed() * 1e-9;
+    m_clock.restart();
+    advance(elapsed);
+}
+
+void Playback::advance(double wallSeconds)
+{
+    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
+    if (!clip)
+        return;
+    const double start = rangeStart(), end = rangeEnd();
+    m_time += m_direction * wallSeconds * clip->speed * m_speed;
+    bool finished = false;
+    if (m_time > end || m_time < start) {
+        switch (m_mode) {
+        case Mode::Once:
+            m_time = std::clamp(m_time, start, end);
+            finished = true;
+            break;
+        case Mode::Loop:
+            m_time = end > start ? start + std::fmod(m_time - start, end - start) : start;
+            break;
+        case Mode::PingPong:
+            m_direction = -m_direction;
+            m_time = m_time > end ? 2 * end - m_time : 2 * start - m_time;
+            m_time = std::clamp(m_time, start, end);
+            break;
+        }
+    }
+    // frames of the clip's grid are what an animator sees
+    const double frame = std::round(m_time * clip->frameRate) / clip->frameRate;
+    m_document->setCurrentTime(finished ? m_time : std::clamp(frame, start, end));
+    if (finished)
+        pause();
+}
+
+void Playback::stepFrame(int frames)
+{
+    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
+    if (!clip)
+        return;
+    pause();
+    const double frame = std::round(m_document->currentTime() * clip->frameRate) + frames;
+    m_document->setCurrentTime(std::clamp(frame / clip->frameRate, 0.0, clip->duration));
+}
+
+void Playback::stepKey(int direction)
+{
+    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
+    if (!clip || clip->keyframes.empty())
+        return;
+    pause();
+    const double now = m_document->currentTime();
+    const Keyframe* target = nullptr;
+    if (direction > 0) {
+        for (const Keyframe& key : clip->keyframes)
+            if (key.time > now + 1e-9) {
+                target = &key;
+                break;
+            }
+    } else {
+        for (auto it = clip->keyframes.rbegin(); it != clip->keyframes.rend(); ++it)
+            if (it->time < now - 1e-9) {
+                target = &*it;
+                break;
+            }
+    }
+    if (target) {
+        m_document->selectKeys({target->id});
+        m_document->setCurrentTime(target->time);
+    }
+}
+
+// ---- the view -------------------------------------------------------------------------------
+
+TimelineView::TimelineView(QWidget* parent) : QWidget(parent)
+{
+    setObjectName(QStringLiteral("timelineView"));
+    setMouseTracking(true);
+    setFocusPolicy(Qt::StrongFocus);
+    setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
+}
+
+void TimelineView::setDocument(Document* document)
+{
+    if (m_document)
+        disconnect(m_document, nullptr, this, nullptr);
+    m_document = document;
+    m_gesture = Gesture::None;
+    if (m_document) {
+        connect(m_document, &Document::clipsChanged, this, qOverload<>(&QWidget::update));
+        connect(m_document, &Document::timeChanged, this, qOverload<>(&QWidget::update));
+        connect(m_document, &Document::keySelectionChanged, this, qOverload<>(&QWidget::update));
+    }
+    update();
+}
+
+void TimelineView::setAnalysis(ClipAnalysis* analysis)
+{
+    m_analysis = analysis;
+    connect(analysis, &ClipAnalysis::finished, this, qOverload<>(&QWidget::update));
+    connect(analysis, &ClipAnalysis::started, this, qOverload<>(&QWidget::update));
+}
+
+void TimelineView::setPlayback(Playback* playback)
+{
+    m_playback = playback;
+    connect(playback, &Playback::stateChanged, this, qOverload<>(&QWidget::update));
+}
+
+const Clip* TimelineView::clip() const
+{
+    return m_document ? m_document->currentClip() : nullptr;
+}
+
+double TimelineView::xOfTime(double time) const
+{
+    const Clip* c = clip();
+    const double duration = c ? c->duration : 1.0;
+    return Margin + time / duration * (width() - 2 * Margin);
+}
+
+double TimelineView::timeOfX(double x) const
+{
+    const Clip* c = clip();
+    const double duration = c ? c->duration : 1.0;
+    return std::clamp((x - Margin) / std::max(1.0, width() - 2 * Margin) * duration, 0.0, duration);
+}
+
+int TimelineView::keyTrackY() const
+{
+    return rulerHeight() + 20;
+}
+
+QPointF TimelineView::keyPosition(const std::string& keyId) const
+{
+    const Clip* c = clip();
+    const Keyframe* key = c ? c->findKeyframe(keyId) : nullptr;
+    return key ? QPointF(xOfTime(key->time), keyTrackY()) : QPointF(-1, -1);
+}
+
+double TimelineView::snap(double time) const
+{
+    const Clip* c = clip();
+    if (!c)
+        return time;
+    return std::clamp(std::round(time * c->frameRate) / c->frameRate, 0.0, c->duration);
+}
+
+std::string TimelineView::keyAt(const QPointF& position) const
+{
+    const Clip* c = clip();
+    if (!c || std::abs(position.y() - keyTrackY()) > MarkerRadius + 3)
+        return {};
+    std::string best;
+    double closest = MarkerRadius + 3;
+    for (const Keyframe& key : c->keyframes) {
+        const double distance = std::abs(position.x() - xOfTime(key.time));
+        if (distance <= closest) {
+            closest = distance;
+            best = key.id;
+        }
+    }
+    return best;
+}
+
+void TimelineView::paintEvent(QPaintEvent*)
+{
+    QPainter painter(this);
+    painter.setRenderHint(QPainter::Antialiasing);
+    const QPalette& colors = palette();
+    painter.fillRect(rect(), colors.color(QPalette::Base));
+    const Clip* c = clip();
+    if (!c) {
+        painter.setPen(colors.color(QPalette::PlaceholderText));
+        painter.drawText(rect(), Qt::AlignCenter, tr("No clip: add one with the + button"));
+        return;
+    }
+    const int w = width(), h = height();
+    const int ruler = rulerHeight();
+    const int track = keyTrackY();
+    const int bandTop = track + 14, bandHeight = 10;
+
+    // play range
+    if (m_playback && m_playback->range()) {
+        const double x0 = xOfTime(m_playback->rangeStart()), x1 = xOfTime(m_playback->rangeEnd());
+        painter.fillRect(QRectF(0, 0, x0, h), QColor(0, 0, 0, 60));
+        painter.fillRect(QRectF(x1, 0, w - x1, h), QColor(0, 0, 0, 60));
+    }
+
+    // ruler: a tick every frame when there is room, labels at whole or tenth seconds
+    painter.fillRect(QRect(0, 0, w, ruler), colors.color(QPalette::AlternateBase));
+    painter.setPen(colors.color(QPalette::Text));
+    const double pxPerSecond = (w - 2 * Margin) / c->duration;
+    const double frameStep = 1.0 / c->frameRate;
+    if (frameStep * pxPerSecond >= 4) {
+        painter.setPen(QColor(128, 128, 128, 120));
+        for (double t = 0; t <= c->duration + 1e-9; t += frameStep)
+            painter.drawLine(QPointF(xOfTime(t), ruler - 4), QPointF(xOfTime(t), ruler));
+    }
+    double labelStep = 0.1;
+    for (const double step : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 30.0, 60.0}) {
+        labelStep = step;
+        if (step * pxPerSecond >= 48)
+            break;
+    }
+    painter.setPen(colors.color(QPalette::Text));
+    for (double t = 0; t <= c->duration + 1e-9; t += labelStep) {
+        const double x = xOfTime(t);
+        painter.drawLine(QPointF(x, ruler - 8), QPointF(x, ruler));
+        painter.drawText(QPointF(x + 2, ruler - 9), QString::number(t, 'g', 4));
+    }
+
+    // segments: a bar per segment, solid for task space, thin for joint space
+    const int n = int(c->keyframes.size());
+    const int segments = c->loop ? n : n - 1;
+    for (int i = 0; i < segments && n > 0; ++i) {
+        const Keyframe& from = c->keyframes[i];
+        const double t0 = from.time;
+        const double t1 = i + 1 < n ? c->keyframes[i + 1].time : c->duration;
+        const QColor color = interpolationColor(from.interpolation);
+        const QRectF bar(xOfTime(t0), track - (from.space == InterpolationSpace::Task ? 4 : 1.5), xOfTime(t1) - xOfTime(t0),
+                         from.space == InterpolationSpace::Task ? 8 : 3);
+        painter.fillRect(bar, from.space == InterpolationSpace::Task ? QColor(230, 150, 60, 170) : QColor(color.red(), color.green(), color.blue(), 170));
+        if (bar.width() > 60) {
+            painter.setPen(colors.color(QPalette::Text));
+            QFont small = font();
+            small.setPointSizeF(std::max(6.0, small.pointSizeF() - 2));
+            painter.setFont(small);
+            painter.drawText(bar.adjusted(8, -14, 0, -8), Qt::AlignLeft | Qt::AlignVCenter,
+                             QStringLiteral("%1 · %2").arg(interpolationLabel(from.interpolation), from.space == InterpolationSpace::Task ? tr("task") : tr("joint")));
+            painter.setFont(font());
+        }
+    }
+
+    // feasibility band
+    const auto latest = m_analysis ? m_analysis->latest() : nullptr;
+    const bool current = m_analysis && m_analysis->isCurrent();
+    const QRectF band(Margin, bandTop, w - 2 * Margin, bandHeight);
+    if (latest && latest->clipId == c->id) {
+        painter.fillRect(band, latest->error.empty() ? QColor(60, 160, 80, current ? 140 : 60) : QColor(120, 120, 120, 100));
+        for (const Violation& v : latest->report.violations) {
+            const double speed = latest->baked.speed;
+            const double x0 = xOfTime(v.startTime * speed), x1 = xOfTime(v.endTime * speed);
+            painter.fillRect(QRectF(x0, bandTop, std::max(2.0, x1 - x0), bandHeight), QColor(230, 50, 50, current ? 230 : 110));
+        }
+    } else {
+        painter.fillRect(band, QColor(120, 120, 120, 60));
+    }
+
+    // box selection
+    if (m_gesture == Gesture::BoxSelect) {
+        painter.setPen(QPen(colors.color(QPalette::Highlight), 1, Qt::DashLine));
+        painter.setBrush(QColor(80, 140, 255, 40));
+        painter.drawRect(QRectF(m_pressPosition, m_lastPosition).normalized());
+    }
+
+    // key markers
+    const auto& selected = m_document->selectedKeys();
+    for (const Keyframe& key : c->keyframes) {
+        const QPointF at(xOfTime(key.time), track);
+        const bool isSelected = std::binary_search(selected.begin(), selected.end(), key.id);
+        painter.setPen(QPen(isSelected ? QColor(255, 200, 40) : QColor(20, 20, 20), isSelected ? 2.5 : 1.0));
+        painter.setBrush(interpolationColor(key.interpolation));
+        const double r = MarkerRadius;
+        switch (key.interpolation) {
+        case Interpolation::Step:
+            painter.drawRect(QRectF(at.x() - r * 0.8, at.y() - r * 0.8, 1.6 * r, 1.6 * r));
+            break;
+        case Interpolation::Smooth:
+            painter.drawEllipse(at, r, r);
+            break;
+        default: {
+            const QPointF diamond[] = {at + QPointF(0, -r), at + QPointF(r, 0), at + QPointF(0, r), at + QPointF(-r, 0)};
+            painter.drawPolygon(diamond, 4);
+        }
+        }
+    }
+
+    // the current time
+    const double x = xOfTime(m_document->currentTime());
+    painter.setPen(QPen(QColor(255, 80, 60), 1.5));
+    painter.drawLine(QPointF(x, 0), QPointF(x, h));
+    const QString label = QString::number(m_document->currentTime(), 'f', 2);
+    painter.fillRect(QRectF(x - 18, 0, 36, 13), QColor(255, 80, 60));
+    painter.setPen(Qt::white);
+    painter.drawText(QRectF(x - 18, 0, 36, 13), Qt::AlignCenter, label);
+}
+
+void TimelineView::mousePressEvent(QMouseEvent* event)
+{
+    const Clip* c = clip();
+    if (!c || event->button() != Qt::LeftButton) {
+        QWidget::mousePressEvent(event);
+        return;
+    }
+    m_pressPosition = m_lastPosition = event->position();
+    m_pressTime = timeOfX(event->position().x());
+    m_pressKey = keyAt(event->position());
+    const bool adding = event->modifiers() & (Qt::ShiftModifier | Qt::ControlModifier);
+    if (!m_pressKey.empty()) {
+        std::vector<std::string> selection = m_document->selectedKeys();
+        const bool isSelected = std::find(selection.begin(), selection.end(), m_pressKey) != selection.end();
+        if (event->modifiers() & Qt::ControlModifier && isSelected)
+            std::erase(selection, m_pressKey);
+        else if (adding)
+            selection.push_back(m_pressKey);
+        else if (!isSelected)
+            selection = {m_pressKey};
+        m_document->selectKeys(selection);
+        m_gesture = Gesture::MoveKeys;
+        m_movedBy = 0.0;
+        m_dragId = ++m_dragCounter;
+    } else if (event->position().y() <= rulerHeight() + 6) {
+        m_gesture = Gesture::Scrub;
+        if (m_playback)
+            m_playback->pause();
+        m_document->setCurrentTime(snap(m_pressTime));
+    } else {
+        m_gesture = Gesture::BoxSelect;
+        if (!adding)
+            m_document->selectKeys({});
+    }
+    update();
+}
+
+void TimelineView::mouseMoveEvent(QMouseEvent* event)
+{
+    const Clip* c = clip();
+    if (!c)
+        return;
+    m_lastPosition = event->position();
+    switch (m_gesture) {
+    case Gesture::Scrub:
+        m_document->setCurrentTime(snap(timeOfX(event->position().x())));
+        break;
+    case Gesture::MoveKeys: {
+        // whole frames of the grid, as one undo entry per drag
+        const double wanted = std::round((timeOfX(event->position().x()) - m_pressTime) * c->frameRate) / c->frameRate;
+        if (std::abs(wanted - m_movedBy) > 1e-9) {
+            const std::vector<std::string> ids = m_document->selectedKeys();
+            const Keyframe* key = c->findKeyframe(m_pressKey);
+            const double before = key ? key->time : 0.0;
+            m_document->moveKeys(ids, wanted - m_movedBy, m_dragId);
+            const Clip* after = clip();
+            const Keyframe* moved = after ? after->findKeyframe(m_pressKey) : nullptr;
+            if (moved)
+                m_movedBy += moved->time - before;
+        }
+        break;
+    }
+    case Gesture::BoxSelect:
+        update();
+        break;
+    case Gesture::None: {
+        const std::string hovered = keyAt(event->position());
+        setCursor(hovered.empty() ? Qt::ArrowCursor : Qt::SizeHorCursor);
+        break;
+    }
+    }
+}
+
+void TimelineView::mouseReleaseEvent(QMouseEvent* event)
+{
+    const Clip* c = clip();
+    if (!c || event->button() != Qt::LeftButton)
+        return;
+    if (m_gesture == Gesture::MoveKeys && std::abs(m_movedBy) < 1e-12 && (event->position() - m_pressPosition).manhattanLength() < 3) {
+        // a click on a key: go to it
+        if (const Keyframe* key = c->findKeyframe(m_pressKey)) {
+            if (m_playback)
+                m_playback->pause();
+            m_document->setCurrentTime(key->time);
+        }
+    } else if (m_gesture == Gesture::BoxSelect) {
+        const QRectF box = QRectF(m_pressPosition, event->position()).normalized().adjusted(-MarkerRadius, -MarkerRadius, MarkerRadius, MarkerRadius);
+        std::vector<std::string> selection = (event->modifiers() & (Qt::ShiftModifier | Qt::ControlModifier)) ? m_document->selectedKeys()
+                                                                                                                 : std::vector<std::string>{};
+        for (const Keyframe& key : c->keyframes)
+            if (box.contains(QPointF(xOfTime(key.time), keyTrackY())))
+                selection.push_back(key.id);
+        m_document->selectKeys(selection);
+        if ((event->position() - m_pressPosition).manhattanLength() < 3)
+            m_document->setCurrentTime(snap(m_pressTime)); // a click on the track moves the time there
+    }
+    m_gesture = Gesture::None;
+    m_dragId = 0;
+    update();
+}
+
+void TimelineView::mouseDoubleClickEvent(QMouseEvent* event)
+{
+    if (!clip() || event->button() != Qt::LeftButton || !keyAt(event->position()).empty())
+        return;
+    const double time = snap(timeOfX(event->position().x()));
+    m_document->setCurrentTime(time);
+    m_document->addKey(time);
+}
+
+QMenu* TimelineView::contextMenuAt(const QPoint& position)
+{
+    auto* menu = new QMenu(this);
+    const Clip* c = clip();
+    if (!c)
+        return menu;
+    const std::string key = keyAt(position);
+    if (!key.empty() && std::find(m_document->selectedKeys().begin(), m_document->selectedKeys().end(), key) == m_document->selectedKeys().end())
+        m_document->selectKeys({key});
+    const double time = snap(timeOfX(position.x()));
+    const std::vector<std::string> selection = m_document->selectedKeys();
+    menu->addAction(tr("Add Key Here"), this, [this, time] {
+        m_document->setCurrentTime(time);
+        m_document->addKey(time);
+    });
+    QMenu* interpolation = menu->addMenu(tr("Interpolation"));
+    for (const Interpolation kind : {Interpolation::Step, Interpolation::Linear, Interpolation::Smooth, Interpolation::MinimumJerk}) {
+        QAction* action = interpolation->addAction(interpolationLabel(kind), this, [this, selection, kind] { m_document->setKeyInterpolation(selection, kind); });
+        action->setCheckable(true);
+        const Keyframe* first = selection.empty() ? nullptr : c->findKeyframe(selection.front());
+        action->setChecked(first && first->interpolation == kind);
+    }
+    QMenu* space = menu->addMenu(tr("Segment Space"));
+    for (const InterpolationSpace kind : {InterpolationSpace::Joint, InterpolationSpace::Task}) {
+        QAction* action = space->addAction(kind == InterpolationSpace::Joint ? tr("Joint Space (interpolate joint values)")
+                                                                             : tr("Task Space (interpolate targets, solve every frame)"),
+                                           this, [this, selection, kind] { m_document->setKeySpace(selection, kind); });
+        action->setCheckable(true);
+        const Keyframe* first = selection.empty() ? nullptr : c->findKeyframe(selection.front());
+        action->setChecked(first && first->space == kind);
+    }
+    interpolation->setEnabled(!selection.empty());
+    space->setEnabled(!selection.empty());
+    menu->addSeparator();
+    menu->addAction(tr("Copy Keys"), this, &TimelineView::copyKeys)->setEnabled(!selection.empty());
+    menu->addAction(tr("Paste Keys at Current Time"), this, &TimelineView::pasteKeys)->setEnabled(!m_clipboard.empty());
+    menu->addAction(tr("Duplicate Keys"), this, &TimelineView::duplicateKeys)->setEnabled(!selection.empty());
+    menu->addAction(tr("Delete Keys"), this, &TimelineView::deleteKeys)->setEnabled(!selection.empty());
+    menu->addSeparator();
+    if (m_playback) {
+        menu->addAction(tr("Play Range Starts Here"), this, [this, time] {
+            m_playback->setRange(std::pair{time, m_playback->range() ? m_playback->range()->second : clip()->duration});
+        });
+        menu->addAction(tr("Play Range Ends Here"), this, [this, time] {
+            m_playback->setRange(std::pair{m_playback->range() ? m_playback->range()->first : 0.0, time});
+        });
+        menu->addAction(tr("Clear Play Range"), this, [this] { m_playback->setRange(std::nullopt); })->setEnabled(bool(m_playback->range()));
+    }
+    return menu;
+}
+
+void TimelineView::contextMenuEvent(QContextMenuEvent* event)
+{
+    QMenu* menu = contextMenuAt(event->pos());
+    menu->setAttribute(Qt::WA_DeleteOnClose);
+    menu->popup(event->globalPos());
+}
+
+void TimelineView::copyKeys()
+{
+    const Clip* c = clip();
+    if (!c)
+        return;
+    m_clipboard.clear();
+    for (const Keyframe& key : c->keyframes)
+        if (std::binary_search(m_document->selectedKeys().begin(), m_document->selectedKeys().end(), key.id))
+            m_clipboard.push_back(key);
+}
+
+void TimelineView::pasteKeys()
+{
+    if (clip() && !m_clipboard.empty())
+        m_document->pasteKeys(m_clipboard, m_document->currentTime(), tr("Paste keys"));
+}
+
+void TimelineView::duplicateKeys()
+{
+    const Clip* c = clip();
+    if (!c)
+        return;
+    std::vector<Keyframe> copies;
+    for (const Keyframe& key : c->keyframes)
+        if (std::binary_search(m_document->selectedKeys().begin(), m_document->selectedKeys().end(), key.id))
+            copies.push_back(key);
+    if (copies.empty())
+        return;
+    // at the current time, or a second after the selection when the time is on it
+    double at = m_document->currentTime();
+    if (at >= copies.front().time - 1e-9 && at <= copies.back().time + 1e-9)
+        at = snap(copies.back().time + std::max(1.0 / c->frameRate, std::min(1.0, c->duration - copies.back().time)));
+    m_document->pasteKeys(copies, at, tr("Duplicate keys"));
+}
+
+void TimelineView::deleteKeys()
+{
+    m_document->removeKeys(m_document->selectedKeys());
+}
+
+void TimelineView::keyPressEvent(QKeyEvent* event)
+{
+    if (!clip()) {
+        QWidget::keyPressEvent(event);
+        return;
+    }
+    if (event->matches(QKeySequence::Delete) || event->key() == Qt::Key_Backspace)
+        deleteKeys();
+    else if (event->matches(QKeySequence::Copy))
+        copyKeys();
+    else if (event->matches(QKeySequence::Paste))
+        pasteKeys();
+    else if (event->key() == Qt::Key_D && event->modifiers() & Qt::ControlModifier)
+        duplicateKeys();
+    else if (event->matches(QKeySequence::SelectAll)) {
+        std::vector<std::string> all;
+        for (const Keyframe& key : clip()->keyframes)
+            all.push_back(key.id);
+        m_document->selectKeys(all);
+    } else
+        QWidget::keyPressEvent(event);
+}
+
+bool TimelineView::event(QEvent* event)
+{
+    if (event->type() == QEvent::ShortcutOverride) {
+        // with the focus here, these keys act on the keys, not on the window's tasks or poses
+        auto* key = static_cast<QKeyEvent*>(event);
+        if (key->matches(QKeySequence::Delete) || key->key() == Qt::Key_Backspace || key->matches(QKeySequence::Copy) ||
+            key->matches(QKeySequence::Paste) || key->matches(QKeySequence::SelectAll) ||
+            (key->key() == Qt::Key_D && key->modifiers() == Qt::ControlModifier)) {
+            event->accept();
+            return true;
+        }
+    }
+    if (event->type() == QEvent::ToolTip && m_analysis && clip()) {
+        auto* help = static_cast<QHelpEvent*>(event);
+        const auto latest = m_analysis->latest();
+        const int bandTop = keyTrackY() + 14;
+        QStringList lines;
+        if (latest && latest->clipId == clip()->id && help->pos().y() >= bandTop - 2 && help->pos().y() <= bandTop + 12) {
+            const double time = timeOfX(help->pos().x()) / latest->baked.speed; // playback time
+            for (const Violation& v : latest->report.violations)
+                if (time >= v.startTime - 1.0 / latest->baked.rate && time <= v.endTime + 1.0 / latest->baked.rate)
+                    lines << violationText(v, latest->baked.rate);
+            if (lines.isEmpty())
+                lines << (latest->error.empty() ? tr("Feasible here") : QString::fromStdString(latest->error));
+        } else if (const std::string key = keyAt(help->pos()); !key.empty()) {
+            const Keyframe* k = clip()->findKeyframe(key);
+            lines << tr("Key %1 at %2: %3, %4 space toward the next key")
+                         .arg(QString::fromStdString(k->id), seconds(k->time), interpolationLabel(k->interpolation),
+                              k->space == InterpolationSpace::Task ? tr("task") : tr("joint"));
+        }
+        if (lines.isEmpty())
+            QToolTip::hideText();
+        else
+            QToolTip::showText(help->globalPos(), lines.join(QLatin1Char('\n')), this);
+        return true;
+    }
+    return QWidget::event(event);
+}
+
+// ---- the panel ------------------------------------------------------------------------------
+
+TimelinePanel::TimelinePanel(QWidget* parent) : QWidget(parent), m_playback(new Playback(this)), m_view(new TimelineView(this))
+{
+    setObjectName(QStringLiteral("timelinePanel"));
+    m_view->setPlayback(m_playback);
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(4, 2, 4, 2);
+    // a tool bar: what does not fit a narrow dock goes behind its extension button
+    auto* bar = new QToolBar(this);
+    bar->setIconSize(QSize(16, 16));
+    bar->setToolButtonStyle(Qt::ToolButtonIconOnly);
+    layout->addWidget(bar);
+    layout->addWidget(m_view, 1);
+
+    const auto button = [this, bar](const QString& text, const QString& tip, QStyle::StandardPixmap icon, auto&& slot) {
+        auto* b = new QToolButton(this);
+        b->setText(text);
+        b->setToolTip(tip);
+        if (icon != QStyle::SP_CustomBase)
+            b->setIcon(style()->standardIcon(icon));
+        b->setAutoRaise(true);
+        if (icon == QStyle::SP_CustomBase)
+            b->setToolButtonStyle(Qt::ToolButtonTextOnly);
+        connect(b, &QToolButton::clicked, this, slot);
+        bar->addWidget(b);
+        return b;
+    };
+
+    m_clips = new QComboBox(this);
+    m_clips->setObjectName(QStringLiteral("clipBox"));
+    m_clips->setMinimumContentsLength(10);
+    m_clips->setToolTip(tr("The clip shown on the timeline"));
+    bar->addWidget(m_clips);
+    connect(m_clips, &QComboBox::activated, this, [this](int index) {
+        if (m_document && index >= 0)
+            m_document->setCurrentClip(m_clips->itemData(index).toString().toStdString());
+    });
+    auto* clipMenu = new QMenu(this);
+    clipMenu->addAction(tr("New Clip…"), this, [this] {
+        bool ok = false;
+        const QString name = QInputDialog::getText(this, tr("New clip"), tr("Name:"), QLineEdit::Normal, tr("clip"), &ok);
+        if (ok && m_document)
+            m_document->addClip(name.toStdString());
+    });
+    clipMenu->addAction(tr("Rename Clip…"), this, [this] {
+        const Clip* clip = m_document ? m_document->currentClip() : nullptr;
+        if (!clip)
+            return;
+        bool ok = false;
+        const QString name = QInputDialog::getText(this, tr("Rename clip"), tr("Name:"), QLineEdit::Normal, QString::fromStdString(clip->name), &ok);
+        if (ok && !name.isEmpty())
+            m_document->renameClip(clip->id, name.toStdString());
+    });
+    clipMenu->addAction(tr("Duplicate Clip"), this, [this] {
+        if (const Clip* clip = m_document ? m_document->currentClip() : nullptr)
+            m_document->duplicateClip(clip->id);
+    });
+    clipMenu->addAction(tr("Delete Clip"), this, [this] {
+        if (const Clip* clip = m_document ? m_document->currentClip() : nullptr)
+            m_document->removeClip(clip->id);
+    });
+    auto* clipButton = new QToolButton(this);
+    clipButton->setText(tr("Clip"));
+    clipButton->setToolTip(tr("Add, rename, duplicate or delete clips"));
+    clipButton->setMenu(clipMenu);
+    clipButton->setPopupMode(QToolButton::InstantPopup);
+    clipButton->setAutoRaise(true);
+    clipButton->setToolButtonStyle(Qt::ToolButtonTextOnly);
+    bar->addWidget(clipButton);
+    bar->addSeparator();
+
+    button(tr("Start"), tr("Stop and go to the start of the play range (Shift+Space)"), QStyle::SP_MediaSkipBackward, [this] { m_playback->stop(); });
+    button(tr("Previous key"), tr("Previous key ([)"), QStyle::SP_MediaSeekBackward, [this] { m_playback->stepKey(-1); });
+    button(tr("Previous frame"), tr("Previous frame (,)"), QStyle::SP_ArrowLeft, [this] { m_playback->stepFrame(-1); });
+    m_play = button(tr("Play"), tr("Play or pause (Space)"), QStyle::SP_MediaPlay, [this] { m_playback->togglePlay(); });
+    m_play->setObjectName(QStringLiteral("playButton"));
+    button(tr("Next frame"), tr("Next frame (.)"), QStyle::SP_ArrowRight, [this] { m_playback->stepFrame(1); });
+    button(tr("Next key"), tr("Next key (])"), QStyle::SP_MediaSeekForward, [this] { m_playback->stepKey(1); });
+
+    m_mode = new QComboBox(this);
+    m_mode->addItem(tr("Once"), int(Playback::Mode::Once));
+    m_mode->addItem(tr("Loop"), int(Playback::Mode::Loop));
+    m_mode->addItem(tr("Ping-pong"), int(Playback::Mode::PingPong));
+    m_mode->setCurrentIndex(1);
+    m_mode->setToolTip(tr("What playback does at the end of the play range"));
+    bar->addWidget(m_mode);
+    connect(m_mode, &QComboBox::activated, this, [this](int index) { m_playback->setMode(Playback::Mode(m_mode->itemData(index).toInt())); });
+
+    m_speed = new QComboBox(this);
+    for (const double speed : {0.1, 0.25, 0.5, 1.0, 1.5, 2.0})
+        m_speed->addItem(QStringLiteral("%1×").arg(speed), speed);
+    m_speed->setCurrentIndex(3);
+    m_speed->setToolTip(tr("Preview speed (on top of the clip's own speed factor)"));
+    bar->addWidget(m_speed);
+    connect(m_speed, &QComboBox::activated, this, [this](int index) { m_playback->setSpeed(m_speed->itemData(index).toDouble()); });
+
+    m_time = new QLabel(this);
+    m_time->setContentsMargins(6, 0, 6, 0);
+    bar->addWidget(m_time);
+    m_verdict = new QLabel(this);
+    m_verdict->setObjectName(QStringLiteral("feasibilityVerdict"));
+    bar->addWidget(m_verdict);
+    m_fix = button(tr("Fix timing"), tr("Slow the clip down uniformly until every velocity and acceleration limit holds"), QStyle::SP_CustomBase,
+                   [this] { fixTiming(); });
+    m_fix->setObjectName(QStringLiteral("fixTiming"));
+    m_fixAction = bar->actions().back();
+    m_fixAction->setVisible(false);
+
+    auto* spacer = new QWidget(this);
+    spacer->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
+    bar->addWidget(spacer);
+
+    m_autoKey = new QCheckBox(tr("Auto-key"), this);
+    m_autoKey->setObjectName(QStringLiteral("autoKey"));
+    m_autoKey->setToolTip(tr("Posing at a time without a key adds one there; otherwise posing edits the selected key"));
+    bar->addWidget(m_autoKey);
+    connect(m_autoKey, &QCheckBox::toggled, this, [this](bool on) {
+        if (m_document)
+            m_document->setAutoKey(on);
+    });
+    button(tr("Key"), tr("Key the current pose and targets at the current time (K)"), QStyle::SP_CustomBase, [this] {
+        if (m_document)
+            m_document->addKey(m_view->snap(m_document->currentTime()));
+    })->setObjectName(QStringLiteral("keyButton"));
+
+    m_duration = new QDoubleSpinBox(this);
+    m_duration->setRange(0.01, 3600);
+    m_duration->setDecimals(3);
+    m_duration->setSuffix(QStringLiteral(" s"));
+    m_duration->setToolTip(tr("Clip duration, seconds of clip time"));
+    m_duration->setKeyboardTracking(false);
+    bar->addWidget(m_duration);
+    m_frameRate = new QDoubleSpinBox(this);
+    m_frameRate->setRange(1, 1000);
+    m_frameRate->setDecimals(2);
+    m_frameRate->setSuffix(QStringLiteral(" fps"));
+    m_frameRate->setToolTip(tr("Frame rate of the timeline's grid, frames per second"));
+    m_frameRate->setKeyboardTracking(false);
+    bar->addWidget(m_frameRate);
+    const auto applyTiming = [this] {
+        const Clip* clip = m_document && !m_updating ? m_document->currentClip() : nullptr;
+        if (clip)
+            m_document->setClipTiming(clip->id, m_duration->value(), m_frameRate->value(), clip->speed, clip->loop);
+    };
+    connect(m_duration, &QDoubleSpinBox::valueChanged, this, applyTiming);
+    connect(m_frameRate, &QDoubleSpinBox::valueChanged, this, applyTiming);
+
+    connect(m_playback, &Playback::stateChanged, this, [this] {
+        m_play->setIcon(style()->standardIcon(m_playback->isPlaying() ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+        m_play->setText(m_playback->isPlaying() ? tr("Pause") : tr("Play"));
+    });
+}
+
+void TimelinePanel::setDocument(Document* document)
+{
+    if (m_document)
+        disconnect(m_document, nullptr, this, nullptr);
+    m_document = document;
+    m_playback->setDocument(document);
+    m_view->setDocument(document);
+    if (m_document) {
+        connect(m_document, &Document::clipsChanged, this, &TimelinePanel::refreshClips);
+        connect(m_document, &Document::timeChanged, this, &TimelinePanel::refreshTime);
+        connect(m_document, &Document::timeChanged, this, &TimelinePanel::refreshClips);
+        m_document->setAutoKey(m_autoKey->isChecked());
+    }
+    refreshClips();
+    refreshTime();
+    refreshFeasibility();
+}
+
+void TimelinePanel::setAnalysis(ClipAnalysis* analysis)
+{
+    m_analysis = analysis;
+    m_view->setAnalysis(analysis);
+    connect(analysis, &ClipAnalysis::finished, this, &TimelinePanel::refreshFeasibility);
+    connect(analysis, &ClipAnalysis::started, this, &TimelinePanel::refreshFeasibility);
+}
+
+void TimelinePanel::refreshClips()
+{
+    m_updating = true;
+    m_clips->clear();
+    const Clip* current = m_document ? m_document->currentClip() : nullptr;
+    if (m_document) {
+        for (const Clip& clip : m_document->clips())
+            m_clips->addItem(QString::fromStdString(clip.name), QString::fromStdString(clip.id));
+    }
+    if (current) {
+        m_clips->setCurrentIndex(m_clips->findData(QString::fromStdString(current->id)));
+        m_duration->setValue(current->duration);
+        m_frameRate->setValue(current->frameRate);
+    }
+    m_duration->setEnabled(current);
+    m_frameRate->setEnabled(current);
+    m_updating = false;
+    refreshTime();
+}
+
+void TimelinePanel::refreshTime()
+{
+    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
+    if (!clip) {
+        m_time->setText(tr("no clip"));
+        return;
+    }
+    const double t = m_document->currentTime();
+    m_time->setText(tr("%1 s · frame %2 / %3").arg(t, 0, 'f', 3).arg(std::lround(t * clip->frameRate)).arg(std::lround(clip->duration * clip->frameRate)));
+}
+
+void TimelinePanel::refreshFeasibility()
+{
+    const auto latest = m_analysis ? m_analysis->latest() : nullptr;
+    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
+    m_fixAction->setVisible(false);
+    if (!clip || !latest || latest->clipId != clip->id) {
+        m_verdict->setText(clip ? tr("checking…") : QString());
+        return;
+    }
+    const QString stale = m_analysis->isCurrent() ? QString() : tr(" (checking…)");
+    if (!latest->error.empty()) {
+        m_verdict->setText(tr("cannot bake") + stale);
+        m_verdict->setToolTip(QString::fromStdString(latest->error));
+        return;
+    }
+    const FeasibilityReport& report = latest->report;
+    if (report.feasible()) {
+        m_verdict->setText(tr("✓ feasible") + stale);
+        m_verdict->setToolTip(tr("Every joint, velocity, acceleration, balance, loop and task check holds at %1 Hz").arg(report.rate));
+    } else {
+        m_verdict->setText(tr("✗ %n violation(s)", nullptr, int(report.violations.size())) + stale);
+        QStringList lines;
+        for (const Violation& v : report.violations)
+            lines << violationText(v, report.rate);
+        m_verdict->setToolTip(lines.join(QLatin1Char('\n')));
+        m_fixAction->setVisible(report.timingFactor > 1.0 + 1e-9);
+    }
+}
+
+void TimelinePanel::fixTiming()
+{
+    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
+    if (!clip)
+        return;
+    // the fix re-bakes a few times: in a worker, with a progress dialog that can cancel it
+    auto cancel = std::make_shared<std::atomic<bool>>(false);
+    auto model = m_document->modelPointer();
+    const Project project = m_document->project();
+    const Clip copy = *clip;
+    QProgressDialog progress(tr("Scaling the time of '%1'…").arg(QString::fromStdString(clip->name)), tr("Cancel"), 0, 0, this);
+    progress.setWindowModality(Qt::WindowModal);
+    progress.setMinimumDuration(300);
+    QFutureWatcher<std::optional<double>> watcher;
+    connect(&progress, &QProgressDialog::canceled, this, [cancel] { *cancel = true; });
+    connect(&watcher, &QFutureWatcher<std::optional<double>>::finished, &progress, &QProgressDialog::reset);
+    watcher.setFuture(QtConcurrent::run([project, model, copy, cancel]() -> std::optional<double> {
+        Clip scaled = copy;
+        Solver solver(model);
+        BakeOptions options;
+        options.cancelled = [cancel] { return cancel->load(); };
+        auto fix = marionette::fixTiming(project, *model, scaled, solverFunction(solver), options);
+        if (!fix || *cancel)
+            return std::nullopt;
+        return scaled.speed;
+    }));
+    progress.exec();
+    watcher.waitForFinished();
+    const std::optional<double> speed = watcher.result();
+    if (speed && *speed != clip->speed)
+        m_document->setClipSpeed(copy.id, *speed, tr("Fix timing (speed ×%1)").arg(*speed, 0, 'g', 4));
+}
+
+} // namespace marionette::editor
