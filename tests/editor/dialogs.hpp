@@ -5,18 +5,19 @@
 #include <QApplication>
 #include <QMessageBox>
 #include <QPointer>
+#include <QStringList>
 #include <QTimer>
 
 namespace marionette::test {
 
-// Clicks the button whose text contains `button` on the next modal message box (or closes any
-// other modal widget); `seen` receives the box's text. The returned timer may be deleted when
-// no dialog came.
-inline QPointer<QTimer> answerNextDialog(const QString& button, QString* seen = nullptr)
+// Clicks the first button, in the order of `buttons`, whose text contains one of them on the next
+// modal message box (rejects it when none fits; closes any other modal widget); `seen` receives
+// the box's text. The returned timer may be deleted when no dialog came.
+inline QPointer<QTimer> answerNextDialog(const QStringList& buttons, QString* seen = nullptr)
 {
     auto* timer = new QTimer;
     timer->setInterval(20);
-    QObject::connect(timer, &QTimer::timeout, [timer, button, seen] {
+    QObject::connect(timer, &QTimer::timeout, [timer, buttons, seen] {
         QWidget* modal = QApplication::activeModalWidget();
         if (!modal)
             return;
@@ -24,9 +25,10 @@ inline QPointer<QTimer> answerNextDialog(const QString& button, QString* seen = 
             if (seen)
                 *seen = box->text();
             QAbstractButton* chosen = nullptr;
-            for (QAbstractButton* candidate : box->buttons())
-                if (candidate->text().remove(QLatin1Char('&')).contains(button, Qt::CaseInsensitive))
-                    chosen = candidate;
+            for (const QString& button : buttons)
+                for (QAbstractButton* candidate : box->buttons())
+                    if (!chosen && candidate->text().remove(QLatin1Char('&')).contains(button, Qt::CaseInsensitive))
+                        chosen = candidate;
             if (chosen)
                 chosen->click();
             else

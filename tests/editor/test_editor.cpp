@@ -1,6 +1,7 @@
 // The editor, headless (QT_QPA_PLATFORM=offscreen), with real widgets and QTest input: what a
 // user does with the mouse and the panels, and what they would see.
 
+#include "dialogs.hpp"
 #include "testsupport.hpp"
 
 #include <marionette/editor/document.hpp>
@@ -48,33 +49,10 @@ private slots:
 
 namespace {
 
-// Closes the next modal dialog (choosing No or OK), so tests never block on one. The returned
-// timer may be stopped when no dialog came.
+// Closes the next modal dialog (choosing No or OK), so tests never block on one.
 QPointer<QTimer> dismissNextDialog(QString* seen = nullptr)
 {
-    auto* timer = new QTimer;
-    timer->setInterval(20);
-    QObject::connect(timer, &QTimer::timeout, [timer, seen] {
-        QWidget* modal = QApplication::activeModalWidget();
-        if (!modal)
-            return;
-        if (auto* box = qobject_cast<QMessageBox*>(modal)) {
-            if (seen)
-                *seen = box->text();
-            if (QAbstractButton* no = box->button(QMessageBox::No))
-                no->click();
-            else if (QAbstractButton* ok = box->button(QMessageBox::Ok))
-                ok->click();
-            else
-                box->reject();
-        } else {
-            modal->close();
-        }
-        timer->stop();
-        timer->deleteLater();
-    });
-    timer->start();
-    return timer;
+    return test::answerNextDialog({QStringLiteral("No"), QStringLiteral("OK")}, seen);
 }
 
 struct Window {
@@ -100,6 +78,16 @@ struct Window {
         if (opened)
             window.viewport()->waitForMeshes();
         return opened;
+    }
+    // The 7-DoF arm in its ready pose: the tool points down in front of it.
+    bool openArmReady()
+    {
+        if (!open(QString::fromStdString(test::robotPath("arm7/arm7.urdf"))))
+            return false;
+        Eigen::VectorXd ready(7);
+        ready << 0, 0.3, 0, -2.0, 0, 0.84, 0;
+        document().setPose(ready, QStringLiteral("ready"));
+        return true;
     }
 };
 
@@ -366,12 +354,9 @@ void TestEditor::mirrorPose()
 void TestEditor::rotateDragTurnsTheTool()
 {
     Window w;
-    QVERIFY(w.open(QString::fromStdString(test::robotPath("arm7/arm7.urdf"))));
+    QVERIFY(w.openArmReady());
     Document& document = w.document();
     Viewport& viewport = w.viewport();
-    Eigen::VectorXd ready(7);
-    ready << 0, 0.3, 0, -2.0, 0, 0.84, 0; // the tool points down in front of the arm
-    document.setPose(ready, QStringLiteral("ready"));
     viewport.setViewPreset(QStringLiteral("front"));
     render::Camera camera = viewport.camera();
     const int tool = document.model().findLink("tool0");
@@ -500,12 +485,9 @@ void TestEditor::gizmoArrowMovesTheTargetAlongItsAxis()
 void TestEditor::gizmoRingTurnsTheTargetAboutItsAxis()
 {
     Window w;
-    QVERIFY(w.open(QString::fromStdString(test::robotPath("arm7/arm7.urdf"))));
+    QVERIFY(w.openArmReady());
     Document& document = w.document();
     Viewport& viewport = w.viewport();
-    Eigen::VectorXd ready(7);
-    ready << 0, 0.3, 0, -2.0, 0, 0.84, 0; // the tool points down in front of the arm
-    document.setPose(ready, QStringLiteral("ready"));
     const int tool = document.model().findLink("tool0");
     viewport.setViewPreset(QStringLiteral("front"));
     render::Camera camera = viewport.camera();

@@ -64,7 +64,7 @@ struct Window {
         if (!QTest::qWaitForWindowExposed(&window))
             qWarning("the window was not exposed");
         if (!path.isEmpty()) {
-            const QPointer<QTimer> answer = test::answerNextDialog(QStringLiteral("No"));
+            const QPointer<QTimer> answer = test::answerNextDialog({QStringLiteral("No"), QStringLiteral("OK")});
             opened = window.openFile(path);
             if (answer)
                 answer->deleteLater();
@@ -494,7 +494,7 @@ void TestTimeline::recoveryFileIsRestoredByTheNextWindow()
 
     Window second(QString{});
     QString question;
-    const QPointer<QTimer> answer = test::answerNextDialog(QStringLiteral("Recover"), &question);
+    const QPointer<QTimer> answer = test::answerNextDialog({QStringLiteral("Recover")}, &question);
     QVERIFY(second.window.offerRecovery());
     QVERIFY(question.contains(QStringLiteral("work.marionette")));
     Document& document = second.document();

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace marionette::editor {
 
@@ -885,38 +886,32 @@ void Document::setKeyTime(const std::string& id, double time)
         moveKeys({id}, time - key->time);
 }
 
-void Document::setKeyInterpolation(const std::vector<std::string>& ids, Interpolation interpolation)
+void Document::editKeys(const std::vector<std::string>& ids, const QString& text, const std::function<bool(Keyframe&)>& edit)
 {
     DocumentState next = state();
     Clip* clip = currentClip(next);
     if (!clip)
         return;
     bool changed = false;
-    for (Keyframe& key : clip->keyframes) {
-        if (std::find(ids.begin(), ids.end(), key.id) != ids.end() && key.interpolation != interpolation) {
-            key.interpolation = interpolation;
-            changed = true;
-        }
-    }
+    for (Keyframe& key : clip->keyframes)
+        if (std::find(ids.begin(), ids.end(), key.id) != ids.end())
+            changed = edit(key) || changed;
     if (changed)
-        pushClipEdit(tr("Interpolation %1").arg(QString::fromUtf8(toString(interpolation).data(), int(toString(interpolation).size()))), std::move(next));
+        pushClipEdit(text, std::move(next));
+}
+
+void Document::setKeyInterpolation(const std::vector<std::string>& ids, Interpolation interpolation)
+{
+    const std::string_view name = toString(interpolation);
+    editKeys(ids, tr("Interpolation %1").arg(QString::fromUtf8(name.data(), int(name.size()))), [interpolation](Keyframe& key) {
+        return std::exchange(key.interpolation, interpolation) != interpolation;
+    });
 }
 
 void Document::setKeySpace(const std::vector<std::string>& ids, InterpolationSpace space)
 {
-    DocumentState next = state();
-    Clip* clip = currentClip(next);
-    if (!clip)
-        return;
-    bool changed = false;
-    for (Keyframe& key : clip->keyframes) {
-        if (std::find(ids.begin(), ids.end(), key.id) != ids.end() && key.space != space) {
-            key.space = space;
-            changed = true;
-        }
-    }
-    if (changed)
-        pushClipEdit(space == InterpolationSpace::Task ? tr("Interpolate in task space") : tr("Interpolate in joint space"), std::move(next));
+    editKeys(ids, space == InterpolationSpace::Task ? tr("Interpolate in task space") : tr("Interpolate in joint space"),
+             [space](Keyframe& key) { return std::exchange(key.space, space) != space; });
 }
 
 std::vector<std::string> Document::pasteKeys(const std::vector<Keyframe>& keys, double time, const QString& text)
