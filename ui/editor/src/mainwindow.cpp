@@ -106,7 +106,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_viewport(new Vi
 
 MainWindow::~MainWindow()
 {
-    m_viewport->setDocument(nullptr);
+    // every widget and the background check let go before the document goes
+    m_timelinePanel->playback()->pause();
+    setDocument(nullptr);
 }
 
 QString MainWindow::sampleProject()
