@@ -3,11 +3,14 @@
 #include "arguments.hpp"
 #include "commands.hpp"
 
+#include <marionette/bake.hpp>
 #include <marionette/kinematics.hpp>
+#include <marionette/project.hpp>
 #include <marionette/render/meshcache.hpp>
 #include <marionette/render/offscreen.hpp>
 #include <marionette/render/robotvisuals.hpp>
 #include <marionette/render/scene.hpp>
+#include <marionette/solver.hpp>
 #include <marionette/urdf.hpp>
 
 #include <QImage>
@@ -15,6 +18,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cerrno>
 #include <cstdlib>
 #include <cmath>
@@ -22,6 +26,7 @@
 #include <filesystem>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace marionette::cli {
@@ -36,7 +41,12 @@ constexpr const char* usage =
     "rad (or m for prismatic joints), or in degrees with a 'deg' suffix; joints not given stay at 0.\n"
     "The robot rests on the ground (its lowest point at z = 0). --camera AZ,EL,DIST gives the\n"
     "azimuth and elevation (deg) and the distance (m) from the robot's centre; presets frame the\n"
-    "whole robot. --turntable N renders N frames around the robot into a %d pattern.";
+    "whole robot. --turntable N renders N frames around the robot into a %d pattern.\n\n"
+    "With a project, the robot stands where the project's anchor puts it and the pose comes from a\n"
+    "clip (--clip, default the first): --frames A:B renders its playback frames A to B (inclusive,\n"
+    "at the clip's frame rate; frame F is F / frame_rate_hz seconds of playback), each into the\n"
+    "pattern's file number F; without --frames a named clip renders all its frames, and no --clip\n"
+    "renders frame 0 of the first clip. Task-space segments are solved as 'bake' solves them.";
 
 struct Failure {
     std::string message;
@@ -127,10 +137,12 @@ int render(ArgumentParser& parser)
     if (positionals.empty())
         fail("give a robot (ROBOT.urdf)");
     const std::string input = positionals.front();
-    if (lower(std::filesystem::path(input).extension().string()) != ".urdf")
-        fail(input + ": project files are not supported yet (give a .urdf)");
-    if (parser.has("--clip") || parser.has("--frames"))
-        fail("--clip/--frames: clips live in project files, which are not supported yet");
+    const std::string extension = lower(std::filesystem::path(input).extension().string());
+    const bool isProject = extension == ".marionette";
+    if (!isProject && extension != ".urdf" && extension != ".xml")
+        fail(input + ": give a robot (.urdf) or a project (.marionette)");
+    if (!isProject && (parser.has("--clip") || parser.has("--frames")))
+        fail("--clip/--frames: clips live in project files (.marionette), not in " + input);
 
     // options, all checked before any work
     std::vector<std::string> assignments;
@@ -146,6 +158,8 @@ int render(ArgumentParser& parser)
         assignments.push_back(positionals[i]);
     }
     const auto [width, height] = parseSize(parser.value("--size").value_or("1280x720"));
+    if (isProject && !assignments.empty())
+        fail("--pose: a project's poses come from its clip (--clip, --frames)");
     int frames = 1;
     if (const auto turntable = parser.value("--turntable")) {
         frames = static_cast<int>(parseNumber(*turntable, "--turntable"));
@@ -155,7 +169,18 @@ int render(ArgumentParser& parser)
     const auto output = parser.value("-o") ? parser.value("-o") : parser.value("--output");
     if (!output)
         fail("give an output file with -o out.png");
-    checkOutput(*output, frames);
+    std::optional<std::pair<int, int>> frameRange;
+    if (const auto range = parser.value("--frames")) {
+        int first = -1, last = -1;
+        char colon = 0, extra = 0;
+        if (std::sscanf(range->c_str(), "%d%c%d%c", &first, &colon, &last, &extra) != 3 || colon != ':' || first < 0 || last < first)
+            fail("--frames: '" + *range + "' is not A:B with 0 ≤ A ≤ B (frame numbers)");
+        frameRange = std::pair{first, last};
+    }
+    if (frames > 1 && (frameRange || parser.has("--clip")))
+        fail("--turntable: a turntable turns around one pose; leave out --clip and --frames");
+    if (!isProject)
+        checkOutput(*output, frames);
 
     const std::string cameraText = parser.value("--camera").value_or("iso");
     std::optional<render::Camera> preset = render::cameraPreset(cameraText);
@@ -171,18 +196,67 @@ int render(ArgumentParser& parser)
         preset = render::Camera{};
     }
 
-    // robot and pose
-    UrdfOptions urdfOptions;
-    urdfOptions.packagePaths = parser.values("--package-path");
-    auto loaded = loadUrdfFile(input, urdfOptions);
-    if (!loaded)
-        fail(loaded.error().message());
-    const std::shared_ptr<const Model> model = loaded->model;
-    for (const Warning& warning : loaded->warnings)
-        std::cerr << "warning: " << warning.message() << "\n";
-    Eigen::VectorXd q = Eigen::VectorXd::Zero(model->dofCount());
-    for (const std::string& assignment : assignments)
-        applyPose(*model, assignment, q);
+    // robot and poses: one from --pose, or a clip's frames
+    std::shared_ptr<const Model> model;
+    std::vector<Eigen::VectorXd> poses; // one per frame rendered
+    std::vector<int> frameNumbers;      // the file number of each
+    Anchor anchor;
+    bool restOnGround = true;
+    if (isProject) {
+        ProjectLoadOptions options;
+        options.extraPackagePaths = parser.values("--package-path");
+        auto loaded = loadProject(input, options);
+        if (!loaded)
+            fail(loaded.error().message());
+        for (const Warning& warning : loaded->warnings)
+            std::cerr << "warning: " << warning.message() << "\n";
+        model = loaded->model;
+        const Project& project = loaded->project;
+        const Clip* clip = parser.value("--clip") ? project.findClip(*parser.value("--clip")) : project.clips.empty() ? nullptr : &project.clips.front();
+        if (!clip)
+            fail(input + ": " + (parser.value("--clip") ? "no clip named '" + *parser.value("--clip") + "'" : std::string("the project has no clip")));
+        // playback frames at the clip's frame rate, solved as a bake solves them
+        Solver solver(model);
+        BakeOptions bake;
+        bake.rate = clip->frameRate;
+        const auto start = std::chrono::steady_clock::now();
+        bake.progress = [&](int done, int total) {
+            if (std::chrono::steady_clock::now() - start > std::chrono::seconds(1))
+                std::cerr << "\rsolving '" << clip->name << "': " << done << "/" << total << " frames" << (done == total ? "\n" : "") << std::flush;
+        };
+        auto baked = bakeClip(project, *model, *clip, solverFunction(solver), bake);
+        if (!baked)
+            fail(input + ": " + baked.error().message());
+        const int count = baked->frameCount();
+        const auto [first, last] = frameRange ? *frameRange : parser.has("--clip") ? std::pair{0, count - 1} : std::pair{0, 0};
+        if (last >= count)
+            fail("--frames: clip '" + clip->name + "' has frames 0 to " + std::to_string(count - 1) + " at " +
+                 std::to_string(int(std::lround(clip->frameRate))) + " frames per second");
+        for (int f = first; f <= last; ++f) {
+            poses.push_back(baked->positions.col(f));
+            frameNumbers.push_back(f);
+        }
+        anchor.link = std::max(0, model->findLink(project.anchorLink));
+        anchor.linkInWorld = project.anchorInWorld;
+        restOnGround = false; // the project's anchor already stands the robot where it belongs
+        if (poses.size() > 1)
+            frames = int(poses.size());
+        checkOutput(*output, frames);
+    } else {
+        UrdfOptions urdfOptions;
+        urdfOptions.packagePaths = parser.values("--package-path");
+        auto loaded = loadUrdfFile(input, urdfOptions);
+        if (!loaded)
+            fail(loaded.error().message());
+        model = loaded->model;
+        for (const Warning& warning : loaded->warnings)
+            std::cerr << "warning: " << warning.message() << "\n";
+        Eigen::VectorXd q = Eigen::VectorXd::Zero(model->dofCount());
+        for (const std::string& assignment : assignments)
+            applyPose(*model, assignment, q);
+        poses.push_back(q);
+        frameNumbers.push_back(0);
+    }
 
     // meshes on worker threads, each file once
     auto cache = std::make_shared<render::MeshCache>();
@@ -194,23 +268,31 @@ int render(ArgumentParser& parser)
     for (const Warning& warning : visuals->warnings)
         std::cerr << "warning: " << warning.message() << "\n";
 
+    // every frame's placement, and one camera that frames them all
     KinematicsData data(*model);
-    forwardKinematics(*model, data, q);
-    placeInWorld(*model, data, Anchor{});
-    // rest on the ground
-    const Eigen::AlignedBox3d placed = render::robotBounds(*visuals, data.linkInWorld);
-    if (!placed.isEmpty()) {
-        Anchor anchor;
-        anchor.linkInWorld.translation().z() = -placed.min().z();
+    std::vector<std::vector<Eigen::Isometry3d>> placements;
+    Eigen::AlignedBox3d bounds;
+    for (const Eigen::VectorXd& q : poses) {
+        forwardKinematics(*model, data, q);
         placeInWorld(*model, data, anchor);
+        if (restOnGround) {
+            // a bare robot rests on the ground
+            const Eigen::AlignedBox3d placed = render::robotBounds(*visuals, data.linkInWorld);
+            if (!placed.isEmpty()) {
+                Anchor lifted;
+                lifted.linkInWorld.translation().z() = -placed.min().z();
+                placeInWorld(*model, data, lifted);
+            }
+        }
+        placements.push_back(data.linkInWorld);
+        bounds.extend(render::robotBounds(*visuals, data.linkInWorld));
     }
 
     render::Scene scene;
     render::RobotInstance robot;
     robot.visuals = visuals;
-    robot.linkInWorld = data.linkInWorld;
+    robot.linkInWorld = placements.front();
     scene.robots.push_back(robot);
-    const Eigen::AlignedBox3d bounds = render::robotBounds(*visuals, robot.linkInWorld);
     scene.camera = *preset;
     const double aspect = double(width) / height;
     render::frameBounds(scene.camera, bounds, aspect);
@@ -231,9 +313,13 @@ int render(ArgumentParser& parser)
     }
     const double startAzimuth = scene.camera.azimuth;
     for (int frame = 0; frame < frames; ++frame) {
-        scene.camera.azimuth = startAzimuth + 360.0 * frame / frames;
+        const bool turning = poses.size() == 1;
+        if (turning)
+            scene.camera.azimuth = startAzimuth + 360.0 * frame / frames;
+        else
+            scene.robots.front().linkInWorld = placements[frame];
         const QImage image = renderer.render(scene, width, height);
-        const std::string file = frameFile(*output, frame);
+        const std::string file = frameFile(*output, turning ? frame : frameNumbers[frame]);
         QImageWriter writer(QString::fromStdString(file), "png");
         if (image.isNull() || !writer.write(image))
             fail("-o: cannot write '" + file + "': " + writer.errorString().toStdString());
@@ -248,8 +334,8 @@ int runRender(const Arguments& args)
     ArgumentParser parser("marionette-cli render", usage);
     parser.addOption("--package-path", "a package root for package:// URIs (repeatable)", "DIR");
     parser.addOption("--pose", "JOINT=VALUE[,JOINT=VALUE...] (rad or m, or e.g. 30deg); repeatable", "JOINT=VALUE");
-    parser.addOption("--clip", "render a clip of a project (needs a project file)", "NAME");
-    parser.addOption("--frames", "the clip's frames A:B (needs --clip)", "A:B");
+    parser.addOption("--clip", "a project's clip to render, by id or name (default: the first)", "NAME");
+    parser.addOption("--frames", "the clip's playback frames A:B, inclusive, at its frame rate", "A:B");
     parser.addOption("--camera", "front, side, top, iso (default) or AZ,EL,DIST (deg, deg, m)", "VIEW");
     parser.addOption("--size", "image size in pixels (default 1280x720)", "WxH");
     parser.addOption("--turntable", "N frames orbiting the robot once", "N");

@@ -14,6 +14,7 @@ private slots:
     void init() { marionette::test::failOnUnexpectedWarnings(); }
     void rendersAPng();
     void turntableFrames();
+    void projectClipFrames();
     void badInput_data();
     void badInput();
 
@@ -71,6 +72,26 @@ void TestRenderCli::turntableFrames()
     QVERIFY(QImage(dir.filePath(QStringLiteral("turn-0000.png"))) != QImage(dir.filePath(QStringLiteral("turn-0001.png"))));
 }
 
+void TestRenderCli::projectClipFrames()
+{
+    // the wave's frames 0, 36 and 37 (at its 30 frames per second): the arm is up by 1.2 s
+    QTemporaryDir dir;
+    const QString project = marionette::test::robotsDir() + "/../resources/projects/kid_wave.marionette";
+    const Run result = run({project, "--clip", "wave", "--frames", "36:37", "--camera", "front", "--size", "160x120",
+                            "-o", dir.filePath(QStringLiteral("wave-%03d.png"))});
+    QVERIFY2(result.exitCode == 0, qPrintable(result.errors));
+    QVERIFY(QFile::exists(dir.filePath(QStringLiteral("wave-036.png"))));
+    QVERIFY(QFile::exists(dir.filePath(QStringLiteral("wave-037.png"))));
+    QVERIFY(!QFile::exists(dir.filePath(QStringLiteral("wave-035.png"))));
+    const Run first = run({project, "--camera", "front", "--size", "160x120", "-o", dir.filePath(QStringLiteral("first.png"))});
+    QVERIFY2(first.exitCode == 0, qPrintable(first.errors));
+    // the same camera frames every picture of one run; between the runs the pose differs
+    const QImage rest(dir.filePath(QStringLiteral("first.png"))), raised(dir.filePath(QStringLiteral("wave-036.png")));
+    QCOMPARE(raised.size(), QSize(160, 120));
+    QVERIFY(rest != raised);
+    QVERIFY(QImage(dir.filePath(QStringLiteral("wave-036.png"))) != QImage(dir.filePath(QStringLiteral("wave-037.png"))));
+}
+
 void TestRenderCli::badInput_data()
 {
     const QString arm = marionette::test::robotsDir() + "/arm6/arm6.urdf";
@@ -85,8 +106,15 @@ void TestRenderCli::badInput_data()
     QTest::newRow("unwritable output") << QStringList{arm, "-o", "/no/such/folder/x.png"} << "cannot write";
     QTest::newRow("frames without pattern") << QStringList{arm, "--turntable", "4", "-o", "/tmp/x.png"} << "%04d";
     QTest::newRow("no output") << QStringList{arm} << "-o";
-    QTest::newRow("project file") << QStringList{"scene.marionette", "-o", "/tmp/x.png"} << "project files are not supported yet";
-    QTest::newRow("clip") << QStringList{arm, "--clip", "walk", "--frames", "0:10", "-o", "/tmp/x.png"} << "not supported yet";
+    const QString wave = marionette::test::robotsDir() + "/../resources/projects/kid_wave.marionette";
+    QTest::newRow("missing project") << QStringList{"/no/such/scene.marionette", "-o", "/tmp/x.png"} << "scene.marionette";
+    QTest::newRow("clip of a robot") << QStringList{arm, "--clip", "walk", "--frames", "0:10", "-o", "/tmp/x.png"} << "clips live in project files";
+    QTest::newRow("unknown clip") << QStringList{wave, "--clip", "walk", "-o", "/tmp/x.png"} << "no clip named 'walk'";
+    QTest::newRow("frames past the clip") << QStringList{wave, "--frames", "0:100000", "-o", "/tmp/x-%d.png"} << "has frames 0 to 216";
+    QTest::newRow("backward frames") << QStringList{wave, "--frames", "5:2", "-o", "/tmp/x-%d.png"} << "--frames";
+    QTest::newRow("pose of a project") << QStringList{wave, "--pose", "r_elbow=1", "-o", "/tmp/x.png"} << "come from its clip";
+    QTest::newRow("clip frames without pattern") << QStringList{wave, "--frames", "0:3", "-o", "/tmp/x.png"} << "%04d";
+    QTest::newRow("text file") << QStringList{"/tmp/notes.txt", "-o", "/tmp/x.png"} << "give a robot (.urdf) or a project";
     QTest::newRow("missing robot") << QStringList{"/no/such/robot.urdf", "-o", "/tmp/x.png"} << "robot.urdf";
     QTest::newRow("unknown option") << QStringList{arm, "--colour", "red", "-o", "/tmp/x.png"} << "unknown option";
 }
