@@ -36,6 +36,9 @@ endif()
 add_subdirectory(app)
 add_subdirectory(resources)
 add_subdirectory(packaging)
+# the guides and the file formats with their pictures, where Debian keeps a package's documentation
+install(DIRECTORY docs/ DESTINATION "${CMAKE_INSTALL_DATADIR}/doc/marionette"
+        FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
 
 if(MARIONETTE_BUILD_TESTS)
   enable_testing()

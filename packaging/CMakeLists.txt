@@ -18,3 +18,6 @@ set(CPACK_STRIP_FILES ON)
 include(CPack)
 
 install(FILES man/marionette-cli.1 DESTINATION "${CMAKE_INSTALL_MANDIR}/man1")
+if(TARGET marionette)
+  install(FILES man/marionette.1 DESTINATION "${CMAKE_INSTALL_MANDIR}/man1")
+endif()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the Debian package from a configured build folder, extracts it into a scratch folder,
-# runs the extracted programs on a bundled robot and checks that every declared dependency is
-# a Debian package that exists. Usage: packaging/check-deb.sh BUILD_DIR
+# runs the extracted programs from there (marionette-cli on a bundled robot, the editor headless
+# on its installed sample project, which it finds from its own folder) and checks that every
+# declared dependency is a Debian package that exists. Usage: packaging/check-deb.sh BUILD_DIR
 set -euo pipefail
 build_dir=$(realpath "${1:?usage: check-deb.sh BUILD_DIR}")
 scratch=$(mktemp -d)
@@ -29,6 +30,23 @@ if grep -q '^  render' <<<"$help"; then
   "$cli" render "$robot" --size 320x240 -o "$scratch/kid.png"
   [ -s "$scratch/kid.png" ] || { echo "check-deb: the extracted marionette-cli rendered nothing" >&2; exit 1; }
   echo "check-deb: the extracted marionette-cli rendered the humanoid"
+fi
+
+# the extracted editor, headless and with a fresh home, finds its installed sample project
+editor="$scratch/root/usr/bin/marionette"
+if [ -x "$editor" ]; then
+  sample="$scratch/root/usr/share/marionette/projects/kid_wave.marionette"
+  [ -f "$sample" ] || { echo "check-deb: the sample project is missing from the package" >&2; exit 1; }
+  mkdir -p "$scratch/home"
+  shot=$(cd "$scratch/home" && env -u DISPLAY -u WAYLAND_DISPLAY -u XDG_CONFIG_HOME -u XDG_DATA_HOME -u XDG_CACHE_HOME \
+           HOME="$scratch/home" QT_QPA_PLATFORM=offscreen "$editor" --screenshot "$scratch/editor.png" --size 640x400) ||
+    { echo "check-deb: the extracted editor could not take a screenshot" >&2; exit 1; }
+  echo "check-deb: $shot"
+  grep -qF " of $(realpath "$sample")" <<<"$shot" ||
+    { echo "check-deb: the extracted editor did not open the installed sample project $sample" >&2; exit 1; }
+  [ "$(head -c 8 "$scratch/editor.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] ||
+    { echo "check-deb: the extracted editor did not write a PNG" >&2; exit 1; }
+  echo "check-deb: the extracted editor opened the installed sample project and wrote a screenshot"
 fi
 
 depends=$(dpkg-deb -f "$deb" Depends)

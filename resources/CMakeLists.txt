@@ -2,9 +2,20 @@
 # and the desktop integration (icons, desktop file, MIME type, AppStream metadata).
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/robots/" DESTINATION "${CMAKE_INSTALL_DATADIR}/marionette/robots"
         PATTERN "README.md" EXCLUDE)
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/projects")
-  install(DIRECTORY projects/ DESTINATION "${CMAKE_INSTALL_DATADIR}/marionette/projects")
-endif()
+# The sample projects name their robot relative to the source tree (../../robots/...); installed,
+# share/marionette/projects sits beside share/marionette/robots, so the installed copies say ../robots.
+file(GLOB sample_projects CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/projects/*.marionette")
+foreach(project IN LISTS sample_projects)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${project}")
+  get_filename_component(name "${project}" NAME)
+  file(READ "${project}" text)
+  string(REPLACE "\"urdf\": \"../../robots/" "\"urdf\": \"../robots/" installed_text "${text}")
+  if(NOT installed_text MATCHES "\"urdf\": \"\\.\\./robots/")
+    message(SEND_ERROR "${project}: robot.urdf must name a bundled robot as ../../robots/... to be installed")
+  endif()
+  file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/installed-projects/${name}" CONTENT "${installed_text}" @ONLY)
+  install(FILES "${CMAKE_CURRENT_BINARY_DIR}/installed-projects/${name}" DESTINATION "${CMAKE_INSTALL_DATADIR}/marionette/projects")
+endforeach()
 
 foreach(size 16 32 48 64 128 256)
   install(FILES icons/marionette-${size}.png

@@ -15,6 +15,8 @@ packages=(
   libbenchmark-dev liborocos-kdl-dev libkdl-parser-dev
   # headless runs and screenshots, packaging checks
   xvfb xauth appstream desktop-file-utils dpkg-dev file
+  # the editor screenshot of the docs draws its text with a font fontconfig finds
+  fonts-dejavu-core
 )
 
 missing=()

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Regenerates the pictures of the guides from the project itself: marionette-cli renders and a
+# screenshot of the editor, all headless (QT_QPA_PLATFORM=offscreen, OSMesa), no display needed.
+#
+#   bash scripts/make-doc-pictures.sh [OUT_DIR]
+#
+# OUT_DIR defaults to docs/images. The programs come from ${MARIONETTE_BUILD_DIR:-build}/app
+# (build them first: bash scripts/build.sh). Prints each picture with its size in bytes; the
+# doc_pictures test (tests/check-doc-pictures.sh) checks that it still makes every picture.
+set -euo pipefail
+source_dir=$(cd "$(dirname "$0")/.." && pwd)
+build_dir=$(cd "$source_dir" && realpath "${MARIONETTE_BUILD_DIR:-build}") # as scripts/build.sh: relative to the source folder
+out_dir=${1:-$source_dir/docs/images}
+cli="$build_dir/app/marionette-cli"
+editor="$build_dir/app/marionette"
+for program in "$cli" "$editor"; do
+  [ -x "$program" ] || { echo "make-doc-pictures: $program is missing; build first (bash scripts/build.sh)" >&2; exit 1; }
+done
+mkdir -p "$out_dir"
+out_dir=$(realpath "$out_dir")
+
+# the same pictures whoever runs it: no display, no user settings
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+export QT_QPA_PLATFORM=offscreen HOME="$scratch" XDG_CONFIG_HOME="$scratch/config" XDG_DATA_HOME="$scratch/data"
+export XDG_CACHE_HOME="$scratch/cache" XDG_RUNTIME_DIR="$scratch/runtime"
+mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
+cd "$source_dir"
+
+render() { # NAME ROBOT ARGS...: one 960x540 render
+  local name=$1 robot=$2
+  shift 2
+  "$cli" render "$robot" --size 960x540 "$@" -o "$out_dir/$name.png" >/dev/null
+}
+
+# the bundled humanoid from two sides, at its zero pose
+render kid-iso robots/kid/kid.urdf --camera iso
+render kid-front robots/kid/kid.urdf --camera front
+# a pose given joint by joint: a wave with the right arm, knees bent
+render kid-pose robots/kid/kid.urdf --camera 30,15,1.1 \
+  --pose r_shoulder_pitch=-150deg,r_shoulder_roll=-20deg,r_elbow=-60deg \
+  --pose l_hip_pitch=-25deg,l_knee=50deg,l_ankle_pitch=-25deg,r_hip_pitch=-25deg,r_knee=50deg,r_ankle_pitch=-25deg
+# the 7-DoF arm, and the loopy rhomboid of the thesis's chapter 6 from above (it is planar)
+render arm7 robots/arm7/arm7.urdf --camera iso --pose joint2=40deg,joint4=-70deg,joint6=45deg
+render rhomboid robots/rhomboid/rhomboid.urdf --camera top
+# one frame of a sample motion, solved from its project: the kick at 3.8 s of playback (frame 114
+# at its 30 frames per second)
+render kid-kick resources/projects/kid_kick.marionette --clip kick --frames 114:114 --camera -45,8,1.0
+
+# the editor on its bundled sample project
+"$editor" --screenshot "$out_dir/editor.png" --size 1280x800 resources/projects/kid_wave.marionette >/dev/null
+
+for picture in kid-iso kid-front kid-pose arm7 rhomboid kid-kick editor; do
+  file="$out_dir/$picture.png"
+  [ -s "$file" ] || { echo "make-doc-pictures: $file was not written" >&2; exit 1; }
+  echo "$file $(stat -c %s "$file")"
+done
