@@ -151,8 +151,8 @@ void TestTimeline::taskSpaceSegmentInterpolatesTargets()
     QVERIFY((hand1 - hand0).norm() > 0.02);
     newClip(document, 1.0);
     const Eigen::Vector3d lSole = worldOf(document, "l_sole"), rSole = worldOf(document, "r_sole");
-    const Task& hand = *document.stack().find("r_hand");
     const auto handInBase = [&] {
+        const Task& hand = *document.stack().find("r_hand"); // edits replace the stack: look it up each time
         return relativeTransform(document.model(), document.kinematics(), hand.base, hand.link) * hand.pointInLink;
     };
     QVERIFY2((handInBase() - hand0).norm() < 1e-6, "the new clip's first key is not the wave's first pose");
@@ -214,7 +214,7 @@ void TestTimeline::interpolationChangesTheCurve()
         document.addKey(time);
         document.setJointValue(dof, value);
     }
-    const auto& keys = document.currentClip()->keyframes;
+    const std::vector<Keyframe> keys = document.currentClip()->keyframes; // a copy: edits replace the clips
     QCOMPARE(int(keys.size()), 3);
     QVERIFY(std::abs(keys[1].q[dof] - q1) < 1e-12 && std::abs(keys[2].q[dof] - q2) < 1e-12);
     std::vector<std::string> all;
@@ -268,7 +268,7 @@ void TestTimeline::draggingAKeyMovesItAndUndoRestoresIt()
     QVERIFY(w.opened);
     Document& document = w.document();
     TimelineView& view = w.timeline();
-    const Clip& clip = *document.currentClip();
+    const Clip clip = *document.currentClip(); // a copy: edits replace the clips
     QVERIFY(clip.keyframes.size() >= 3);
     const std::string id = clip.keyframes[1].id;
     const double before = clip.keyframes[1].time;
@@ -287,6 +287,7 @@ void TestTimeline::draggingAKeyMovesItAndUndoRestoresIt()
 
     const Keyframe* moved = document.currentClip()->findKeyframe(id);
     QVERIFY(moved);
+    const double movedTime = moved->time; // undo and redo replace the clips
     const double expected = view.snap(before + (view.timeOfX(to.x()) - view.timeOfX(from.x())));
     QVERIFY2(std::abs(moved->time - expected) < 1.0 / clip.frameRate + 1e-9, qPrintable(QString("key at %1 s, expected about %2 s").arg(moved->time).arg(expected)));
     QVERIFY(moved->time > before + 0.05);
@@ -298,7 +299,7 @@ void TestTimeline::draggingAKeyMovesItAndUndoRestoresIt()
     document.undoStack()->undo();
     QCOMPARE(document.currentClip()->findKeyframe(id)->time, before);
     document.undoStack()->redo();
-    QVERIFY(std::abs(document.currentClip()->findKeyframe(id)->time - moved->time) < 1e-12);
+    QVERIFY(std::abs(document.currentClip()->findKeyframe(id)->time - movedTime) < 1e-12);
 
     // Delete with the focus on the timeline removes the selected key, not the selected task
     const int keys = int(document.currentClip()->keyframes.size());
@@ -317,7 +318,7 @@ void TestTimeline::autoKeyAddsAKeyWhereTheUserPoses()
     Window w;
     QVERIFY(w.opened);
     Document& document = w.document();
-    const Clip& clip = *document.currentClip();
+    const Clip clip = *document.currentClip();
     const int keys = int(clip.keyframes.size());
     const double between = w.timeline().snap(0.5 * (clip.keyframes[0].time + clip.keyframes[1].time));
     document.setCurrentTime(between);
@@ -429,7 +430,7 @@ void TestTimeline::feasibilityIsPaintedAndFixed()
     Document& document = w.document();
     ClipAnalysis& analysis = *w.window.analysis();
     // the kick played four times faster than it was made: too fast for the joints
-    const Clip& clip = *document.currentClip();
+    const Clip clip = *document.currentClip();
     document.setClipTiming(clip.id, clip.duration, clip.frameRate, 4.0 * clip.speed, clip.loop);
     QVERIFY(analysis.waitForCurrent());
     const auto result = analysis.latest();

@@ -982,7 +982,7 @@ void TimelinePanel::fixTiming()
     progress.exec();
     watcher.waitForFinished();
     const std::optional<double> speed = watcher.result();
-    if (speed && *speed != clip->speed)
+    if (speed && *speed != copy.speed)
         m_document->setClipSpeed(copy.id, *speed, tr("Fix timing (speed ×%1)").arg(*speed, 0, 'g', 4));
 }
 
