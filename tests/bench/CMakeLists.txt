@@ -6,6 +6,7 @@ function(marionette_add_benchmark name)
   cmake_parse_arguments(arg "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE benchmark::benchmark ${arg_LIBS})
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/../common")
   target_compile_definitions(${name} PRIVATE
     MARIONETTE_ROBOTS_DIR="${MARIONETTE_SOURCE_ROBOTS}"
     MARIONETTE_SHARED_ROBOTS_DIR="${MARIONETTE_SHARED_ROBOTS}")

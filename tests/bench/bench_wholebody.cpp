@@ -5,6 +5,8 @@
 //
 //   tests/bench/bench_wholebody            (from the build folder)
 
+#include "humanoidstack.hpp"
+
 #include <marionette/solver.hpp>
 #include <marionette/urdf.hpp>
 
@@ -33,62 +35,11 @@ std::shared_ptr<const Model> kid()
     return model;
 }
 
-Eigen::Vector3d inSole(const Model& model, const KinematicsData& data, const char* link)
-{
-    const int sole = model.findLink("l_sole");
-    return data.linkInRoot[sole].inverse() * data.linkInRoot[model.findLink(link)].translation();
-}
-
 // the stack with the hands where a squat of depth a puts them
 TaskStack humanoidStack(const Model& model, double squat)
 {
-    const int n = model.dofCount();
-    const int lSole = model.findLink("l_sole");
-    KinematicsData data(model);
-    forwardKinematics(model, data, Eigen::VectorXd::Zero(n));
-    TaskStack stack;
-    Task foot;
-    foot.id = "right_foot";
-    foot.kind = TaskKind::Pose;
-    foot.level = 1;
-    foot.base = lSole;
-    foot.link = model.findLink("r_sole");
-    const Eigen::Isometry3d pinned = data.linkInRoot[lSole].inverse() * data.linkInRoot[foot.link];
-    foot.targetPosition = pinned.translation();
-    foot.targetOrientation = Eigen::Quaterniond(pinned.linear());
-    Task balance;
-    balance.id = "com";
-    balance.kind = TaskKind::CenterOfMass;
-    balance.level = 2;
-    balance.base = lSole;
-    balance.linearAxes = AxisSelection::line(2);
-    balance.targetPosition = Eigen::Vector3d(-0.0026, -0.05, 0.0);
-    Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
-    for (const std::string side : {"l_", "r_"}) {
-        q[model.findDof(side + "hip_pitch")] = -squat;
-        q[model.findDof(side + "knee")] = 2 * squat;
-        q[model.findDof(side + "ankle_pitch")] = -squat;
-    }
-    forwardKinematics(model, data, q);
-    Task left;
-    left.id = "left_hand";
-    left.kind = TaskKind::Position;
-    left.level = 3;
-    left.base = lSole;
-    left.link = model.findLink("l_hand");
-    left.targetPosition = inSole(model, data, "l_hand");
-    Task right = left;
-    right.id = "right_hand";
-    right.link = model.findLink("r_hand");
-    right.targetPosition = inSole(model, data, "r_hand");
-    Task rest;
-    rest.id = "rest";
-    rest.kind = TaskKind::Posture;
-    rest.level = 4;
-    rest.weight = 0.1;
-    rest.restPose = Eigen::VectorXd::Zero(n);
-    stack.tasks = {foot, balance, left, right, rest};
-    return stack;
+    const auto [left, right] = test::squatHands(model, squat);
+    return test::humanoidStack(model, left, right);
 }
 
 double cpuMs()

@@ -2,6 +2,7 @@
 // property test, joint limits, errors, warm starts and the allocation-free iterations.
 
 #include "allocationcounter.hpp"
+#include "humanoidstack.hpp"
 #include "testsupport.hpp"
 
 #include <marionette/solver.hpp>
@@ -70,61 +71,6 @@ TaskStack levelsUpTo(const TaskStack& stack, int level)
 bool insideLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper)
 {
     return (q.array() >= lower.array()).all() && (q.array() <= upper.array()).all();
-}
-
-// The humanoid's 4 levels of the issue: left sole as base with the right sole's pose pinned |
-// centre of mass x/y over the support | both hands' positions | rest pose.
-TaskStack humanoidStack(const Model& model, const Eigen::Vector3d& leftHand, const Eigen::Vector3d& rightHand, const Eigen::Vector2d& com)
-{
-    const int lSole = model.findLink("l_sole");
-    KinematicsData data(model);
-    forwardKinematics(model, data, Eigen::VectorXd::Zero(model.dofCount()));
-    TaskStack stack;
-    Task foot;
-    foot.id = "right_foot";
-    foot.kind = TaskKind::Pose;
-    foot.level = 1;
-    foot.base = lSole;
-    foot.link = model.findLink("r_sole");
-    const Eigen::Isometry3d pinned = data.linkInRoot[lSole].inverse() * data.linkInRoot[foot.link];
-    foot.targetPosition = pinned.translation();
-    foot.targetOrientation = Eigen::Quaterniond(pinned.linear());
-    stack.tasks.push_back(foot);
-    Task balance;
-    balance.id = "com";
-    balance.kind = TaskKind::CenterOfMass;
-    balance.level = 2;
-    balance.base = lSole;
-    balance.linearAxes = AxisSelection::line(2); // x and y
-    balance.targetPosition = Eigen::Vector3d(com.x(), com.y(), 0.0);
-    stack.tasks.push_back(balance);
-    Task left = positionTask("left_hand", 3, model.findLink("l_hand"), leftHand);
-    left.base = lSole;
-    stack.tasks.push_back(left);
-    Task right = positionTask("right_hand", 3, model.findLink("r_hand"), rightHand);
-    right.base = lSole;
-    stack.tasks.push_back(right);
-    Task rest;
-    rest.id = "rest";
-    rest.kind = TaskKind::Posture;
-    rest.level = 4;
-    rest.restPose = Eigen::VectorXd::Zero(model.dofCount());
-    rest.weight = 0.1;
-    stack.tasks.push_back(rest);
-    return stack;
-}
-
-// hands at a squat of depth a (hip_pitch −a, knee 2a, ankle_pitch −a), seen from the left sole
-std::pair<Eigen::Vector3d, Eigen::Vector3d> squatHands(const Model& model, double a)
-{
-    Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dofCount());
-    for (const std::string side : {"l_", "r_"}) {
-        q[model.findDof(side + "hip_pitch")] = -a;
-        q[model.findDof(side + "knee")] = 2 * a;
-        q[model.findDof(side + "ankle_pitch")] = -a;
-    }
-    const int lSole = model.findLink("l_sole");
-    return {linkPosition(model, q, model.findLink("l_hand"), lSole), linkPosition(model, q, model.findLink("r_hand"), lSole)};
 }
 
 } // namespace
@@ -357,8 +303,8 @@ void TestSolver::humanoidCrouchAndWarmStart()
     const auto model = load("kid/kid.urdf");
     Solver solver(model);
     const int n = model->dofCount();
-    const auto [left, right] = squatHands(*model, 0.5);
-    const TaskStack stack = humanoidStack(*model, left, right, Eigen::Vector2d(-0.0026, -0.05));
+    const auto [left, right] = test::squatHands(*model, 0.5);
+    const TaskStack stack = test::humanoidStack(*model, left, right, Eigen::Vector2d(-0.0026, -0.05));
     const auto result = solver.solve(stack, Eigen::VectorXd::Zero(n));
     QVERIFY(result.ok());
     QVERIFY(result->status != SolveStatus::BudgetExhausted);
@@ -394,7 +340,7 @@ void TestSolver::humanoidPropertyRandomStacks()
     std::mt19937 random(20240);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::uniform_int_distribution<int> iterationsBefore(0, 8);
-    const auto [zeroLeft, zeroRight] = squatHands(*model, 0.0);
+    const auto [zeroLeft, zeroRight] = test::squatHands(*model, 0.0);
     double worst = 0.0;
     int cases = 0;
     for (; cases < 10000; ++cases) {
@@ -402,7 +348,7 @@ void TestSolver::humanoidPropertyRandomStacks()
         for (int i = 0; i < n; ++i)
             seed[i] = lower[i] + (upper[i] - lower[i]) * unit(random);
         auto jitter = [&](double size) { return Eigen::Vector3d(size * (2 * unit(random) - 1), size * (2 * unit(random) - 1), size * (2 * unit(random) - 1)); };
-        const TaskStack stack = humanoidStack(*model, zeroLeft + jitter(0.25), zeroRight + jitter(0.25),
+        const TaskStack stack = test::humanoidStack(*model, zeroLeft + jitter(0.25), zeroRight + jitter(0.25),
                                               Eigen::Vector2d(0.03 * (2 * unit(random) - 1), -0.05 + 0.05 * (2 * unit(random) - 1)));
         SolverOptions options;
         options.maxIterations = iterationsBefore(random);
@@ -560,10 +506,10 @@ void TestSolver::budgetIsReported()
 {
     const auto model = load("kid/kid.urdf");
     Solver solver(model);
-    const auto [left, right] = squatHands(*model, 0.5);
+    const auto [left, right] = test::squatHands(*model, 0.5);
     SolverOptions options;
     options.maxIterations = 1;
-    const auto result = solver.solve(humanoidStack(*model, left, right, Eigen::Vector2d(-0.0026, -0.05)), Eigen::VectorXd::Zero(20), options);
+    const auto result = solver.solve(test::humanoidStack(*model, left, right, Eigen::Vector2d(-0.0026, -0.05)), Eigen::VectorXd::Zero(20), options);
     QVERIFY(result.ok());
     QVERIFY(result->status == SolveStatus::BudgetExhausted);
     QCOMPARE(result->iterations, 1);
@@ -576,8 +522,8 @@ void TestSolver::iterationsAllocateNothing()
     // and one of many allocate the same (the result itself is all that is allocated)
     const auto model = load("kid/kid.urdf");
     Solver solver(model);
-    const auto [left, right] = squatHands(*model, 0.5);
-    const TaskStack stack = humanoidStack(*model, left, right, Eigen::Vector2d(-0.0026, -0.05));
+    const auto [left, right] = test::squatHands(*model, 0.5);
+    const TaskStack stack = test::humanoidStack(*model, left, right, Eigen::Vector2d(-0.0026, -0.05));
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(20);
     SolverOptions one, many;
     one.maxIterations = 1;
