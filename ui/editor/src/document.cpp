@@ -720,11 +720,6 @@ void Document::recordKey(DocumentState& state) const
     key->activeTasks = std::move(recorded.activeTasks);
 }
 
-void Document::pushClipEdit(const QString& text, DocumentState after, int kind, int dragId)
-{
-    pushState(text, std::move(after), kind, dragId);
-}
-
 std::string Document::addClip(const std::string& name)
 {
     DocumentState next = state();
@@ -735,7 +730,7 @@ std::string Document::addClip(const std::string& name)
     key.id = clip.freshKeyframeId();
     clip.keyframes.push_back(std::move(key));
     next.clips.push_back(clip);
-    pushClipEdit(tr("Add clip %1").arg(QString::fromStdString(clip.name)), std::move(next));
+    pushState(tr("Add clip %1").arg(QString::fromStdString(clip.name)), std::move(next));
     setCurrentClip(clip.id);
     return clip.id;
 }
@@ -746,7 +741,7 @@ void Document::renameClip(const std::string& id, const std::string& name)
     for (Clip& clip : next.clips) {
         if (clip.id == id && !name.empty() && clip.name != name) {
             clip.name = name;
-            pushClipEdit(tr("Rename clip %1").arg(QString::fromStdString(name)), std::move(next));
+            pushState(tr("Rename clip %1").arg(QString::fromStdString(name)), std::move(next));
             return;
         }
     }
@@ -762,7 +757,7 @@ std::string Document::duplicateClip(const std::string& id)
     copy.id = m_project.freshClipId();
     copy.name = original->name + " copy";
     next.clips.push_back(copy);
-    pushClipEdit(tr("Duplicate clip %1").arg(QString::fromStdString(original->name)), std::move(next));
+    pushState(tr("Duplicate clip %1").arg(QString::fromStdString(original->name)), std::move(next));
     setCurrentClip(copy.id);
     return copy.id;
 }
@@ -775,7 +770,7 @@ void Document::removeClip(const std::string& id)
         return;
     const QString text = tr("Delete clip %1").arg(QString::fromStdString(it->name));
     next.clips.erase(it);
-    pushClipEdit(text, std::move(next));
+    pushState(text, std::move(next));
     emit timeChanged();
 }
 
@@ -797,7 +792,7 @@ void Document::setClipTiming(const std::string& id, double duration, double fram
         clip.frameRate = frameRate;
         clip.speed = speed;
         clip.loop = loop;
-        pushClipEdit(text.isEmpty() ? tr("Clip timing") : text, std::move(next));
+        pushState(text.isEmpty() ? tr("Clip timing") : text, std::move(next));
         return;
     }
 }
@@ -830,7 +825,7 @@ std::string Document::addKey(double time)
     key->targets = std::move(recorded.targets);
     key->activeTasks = std::move(recorded.activeTasks);
     const std::string id = key->id;
-    pushClipEdit(tr("Key at %1 s").arg(time, 0, 'f', 3), std::move(next));
+    pushState(tr("Key at %1 s").arg(time, 0, 'f', 3), std::move(next));
     selectKeys({id});
     return id;
 }
@@ -846,7 +841,7 @@ void Document::removeKeys(const std::vector<std::string>& ids)
     if (clip->keyframes.size() == before)
         return;
     const int removed = int(before - clip->keyframes.size());
-    pushClipEdit(removed == 1 ? tr("Delete key") : tr("Delete %1 keys").arg(removed), std::move(next));
+    pushState(removed == 1 ? tr("Delete key") : tr("Delete %1 keys").arg(removed), std::move(next));
     selectKeys({});
 }
 
@@ -875,7 +870,7 @@ void Document::moveKeys(const std::vector<std::string>& ids, double delta, int d
     for (std::size_t i = 1; i < clip->keyframes.size(); ++i)
         if (clip->keyframes[i].time - clip->keyframes[i - 1].time < 1e-9)
             return; // two keys would share a time: the move stops short of it
-    pushClipEdit(ids.size() == 1 ? tr("Move key") : tr("Move %1 keys").arg(ids.size()), std::move(next), MoveKeysKind, dragId);
+    pushState(ids.size() == 1 ? tr("Move key") : tr("Move %1 keys").arg(ids.size()), std::move(next), MoveKeysKind, dragId);
 }
 
 void Document::setKeyTime(const std::string& id, double time)
@@ -897,7 +892,7 @@ void Document::editKeys(const std::vector<std::string>& ids, const QString& text
         if (std::find(ids.begin(), ids.end(), key.id) != ids.end())
             changed = edit(key) || changed;
     if (changed)
-        pushClipEdit(text, std::move(next));
+        pushState(text, std::move(next));
 }
 
 void Document::setKeyInterpolation(const std::vector<std::string>& ids, Interpolation interpolation)
@@ -939,7 +934,7 @@ std::vector<std::string> Document::pasteKeys(const std::vector<Keyframe>& keys, 
     }
     if (ids.empty())
         return ids;
-    pushClipEdit(text.isEmpty() ? tr("Paste %1 key(s)").arg(ids.size()) : text, std::move(next));
+    pushState(text.isEmpty() ? tr("Paste %1 key(s)").arg(ids.size()) : text, std::move(next));
     selectKeys(ids);
     return ids;
 }

@@ -697,9 +697,12 @@ void MainWindow::setShowPaths(bool on)
 void MainWindow::updateOnionSkin()
 {
     const Clip* clip = m_document ? m_document->currentClip() : nullptr;
-    if (!clip || clip->keyframes.empty()) {
-        m_viewport->setGhosts({});
-        m_viewport->setPaths({});
+    if (!clip || clip->keyframes.empty() || (m_onionSkin == OnionSkin::Off && !m_showPaths)) {
+        // nothing to draw: no work on every frame of playback
+        if (!m_viewport->ghosts().empty())
+            m_viewport->setGhosts({});
+        if (!m_viewport->paths().empty())
+            m_viewport->setPaths({});
         return;
     }
     const Model& model = m_document->model();

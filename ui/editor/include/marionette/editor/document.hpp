@@ -205,7 +205,6 @@ private:
     Clip* currentClip(DocumentState& state) const;
     // With a current clip: keys the state's pose (auto-key) or updates the selected key.
     void recordKey(DocumentState& state) const;
-    void pushClipEdit(const QString& text, DocumentState after, int kind = 0, int dragId = 0);
     // One undo entry changing the keys `ids` of the current clip; `edit` says whether it changed one.
     void editKeys(const std::vector<std::string>& ids, const QString& text, const std::function<bool(Keyframe&)>& edit);
 
