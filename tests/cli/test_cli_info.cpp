@@ -87,8 +87,7 @@ void TestCliInfo::everySharedRobotLoads_data()
 
 void TestCliInfo::everySharedRobotLoads()
 {
-    if (!test::haveSharedRobots())
-        QSKIP("../shared/robots is absent");
+    MARIONETTE_REQUIRE_SHARED_ROBOTS();
     QFETCH(QString, path);
     QFETCH(int, dof);
     const Run run = cli({"info", test::sharedRobotsDir() + "/" + path, "--json"});

@@ -17,6 +17,10 @@ inline std::string robotPath(const char* relative)
 // Folder of third-party robots (../shared/robots), which may be absent.
 inline QString sharedRobotsDir() { return QStringLiteral(MARIONETTE_SHARED_ROBOTS_DIR); }
 inline bool haveSharedRobots() { return QDir(sharedRobotsDir()).exists(); }
+// CI has ../shared beside its clone: there a missing folder is a failure, elsewhere a skip.
+inline bool sharedRobotsRequired() { return qEnvironmentVariable("CI") == QLatin1String("true"); }
+// Whether _data() functions add their shared-robot rows (always in CI, so a missing folder fails).
+inline bool useSharedRobots() { return haveSharedRobots() || sharedRobotsRequired(); }
 inline std::string sharedRobotPath(const QString& relative)
 {
     return (sharedRobotsDir() + QLatin1Char('/') + relative).toStdString();
@@ -30,3 +34,14 @@ inline std::string testDataPath(const char* relative)
 inline void failOnUnexpectedWarnings() { QTest::failOnWarning(QRegularExpression(QStringLiteral(".*"))); }
 
 } // namespace marionette::test
+
+// First line of a test that needs ../shared/robots: skips without it, fails without it in CI.
+#define MARIONETTE_REQUIRE_SHARED_ROBOTS()                                                         \
+    do {                                                                                           \
+        if (!marionette::test::haveSharedRobots()) {                                               \
+            if (marionette::test::sharedRobotsRequired())                                          \
+                QFAIL(qPrintable(QStringLiteral("CI=true but %1 is absent")                        \
+                                     .arg(marionette::test::sharedRobotsDir())));                  \
+            QSKIP("../shared/robots is absent");                                                   \
+        }                                                                                          \
+    } while (false)

@@ -119,7 +119,7 @@ void addChainRows(bool withTurnarounds)
         QTest::newRow("kid sole to hand") << "kid/kid.urdf" << "l_sole" << "r_hand";
         QTest::newRow("mixed reversed") << "mixed" << "tool" << "base";
     }
-    if (test::haveSharedRobots()) {
+    if (test::useSharedRobots()) {
         QTest::newRow("ur5") << "shared:ur5/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf" << "base_link" << "tool0";
         QTest::newRow("panda") << "shared:panda/example-robot-data/robots/panda_description/urdf/panda.urdf" << "panda_link0"
                                << "panda_hand";

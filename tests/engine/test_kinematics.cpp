@@ -161,8 +161,8 @@ void TestKinematics::jacobiansMatchFiniteDifferences()
     QFETCH(QString, path);
     QFETCH(bool, shared);
     QFETCH(QStringList, pairs);
-    if (shared && !test::haveSharedRobots())
-        QSKIP("../shared/robots is absent");
+    if (shared)
+        MARIONETTE_REQUIRE_SHARED_ROBOTS();
     const auto model = load(shared ? test::sharedRobotPath(path) : test::robotPath(path.toUtf8().constData()));
     QVERIFY(model);
 

@@ -65,7 +65,7 @@ void TestPosing::mirrorIsASpatialReflection_data()
     QTest::addColumn<QString>("path");
     QTest::addColumn<QStringList>("pairs"); // link pairs that must mirror
     QTest::newRow("kid") << QString::fromStdString(test::robotPath("kid/kid.urdf")) << QStringList{"l_hand", "r_hand", "l_sole", "r_sole"};
-    if (test::haveSharedRobots())
+    if (test::useSharedRobots())
         QTest::newRow("icub") << QString::fromStdString(test::sharedRobotPath("icub/example-robot-data/robots/icub_description/robots/icub.urdf"))
                               << QStringList{"l_sole", "r_sole"};
 }

@@ -124,8 +124,7 @@ void TestUrdf::sharedRobots_data()
 
 void TestUrdf::sharedRobots()
 {
-    if (!test::haveSharedRobots())
-        QSKIP("../shared/robots is absent");
+    MARIONETTE_REQUIRE_SHARED_ROBOTS();
     QFETCH(QString, path);
     checkCounts(test::sharedRobotPath(path));
 }
@@ -268,8 +267,7 @@ void TestUrdf::mimicJoints()
     q[finger.dof] = 0.02;
     QCOMPARE(model.jointValue(model.findJoint("thumb_joint"), q), 0.021);
 
-    if (!test::haveSharedRobots())
-        QSKIP("../shared/robots is absent");
+    MARIONETTE_REQUIRE_SHARED_ROBOTS();
     const auto panda = loadUrdfFile(test::sharedRobotPath("panda/example-robot-data/robots/panda_description/urdf/panda.urdf"));
     QVERIFY(panda.ok());
     const Joint& finger2 = panda->model->joints[panda->model->findJoint("panda_finger_joint2")];

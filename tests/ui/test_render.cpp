@@ -446,8 +446,7 @@ void TestRender::sharedRobotsRender_data()
 
 void TestRender::sharedRobotsRender()
 {
-    if (!test::haveSharedRobots())
-        QSKIP("../shared/robots is absent");
+    MARIONETTE_REQUIRE_SHARED_ROBOTS();
     QFETCH(QString, package);
     QFETCH(QString, urdf);
     UrdfOptions options;
