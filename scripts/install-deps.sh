@@ -15,6 +15,8 @@ packages=(
   libbenchmark-dev liborocos-kdl-dev libkdl-parser-dev
   # headless runs and screenshots, packaging checks
   xvfb xauth appstream desktop-file-utils dpkg-dev file
+  # start-up and scale timings of marionette-cli (scripts/bench-cli.sh)
+  hyperfine
   # the editor screenshot of the docs draws its text with a font fontconfig finds
   fonts-dejavu-core
 )

@@ -55,3 +55,6 @@ if(TARGET marionette AND TARGET marionette-cli)
   add_test(NAME doc_pictures COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check-doc-pictures.sh" "${PROJECT_BINARY_DIR}")
   set_tests_properties(doc_pictures PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
 endif()
+
+# the readers under the fuzz runner (a bounded count here; scripts/fuzz.sh for long runs)
+add_subdirectory(fuzz)

@@ -52,8 +52,8 @@ int runBake(const Arguments& args)
         return 2;
     }
     const auto rate = parser.number("--rate", 0.0);
-    if (!rate || *rate < 0.0) {
-        std::cerr << command << ": " << (rate ? "option '--rate' must be positive" : parser.error()) << "\n";
+    if (!rate || (parser.has("--rate") && !(*rate > 0.0))) { // 0 is no rate: only leaving --rate out means the project's
+        std::cerr << command << ": " << (rate ? "option '--rate' must be a positive number of hertz, got '" + *parser.value("--rate") + "'" : parser.error()) << "\n";
         return 2;
     }
 

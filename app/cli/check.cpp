@@ -38,8 +38,8 @@ int runCheck(const Arguments& args)
         return 2;
     }
     const auto rate = parser.number("--rate", 0.0);
-    if (!rate || *rate < 0.0) {
-        std::cerr << command << ": " << (rate ? "option '--rate' must be positive" : parser.error()) << "\n";
+    if (!rate || (parser.has("--rate") && !(*rate > 0.0))) { // 0 is no rate: only leaving --rate out means the project's
+        std::cerr << command << ": " << (rate ? "option '--rate' must be a positive number of hertz, got '" + *parser.value("--rate") + "'" : parser.error()) << "\n";
         return 2;
     }
     auto loaded = loadProjectForCli(command, parser, parser.positionals().front());
@@ -107,7 +107,7 @@ int runCheck(const Arguments& args)
         text << "saved the fixed project to " << *out << "\n";
     }
     if (parser.has("--json"))
-        std::cout << nlohmann::json{{"project", loaded->path}, {"feasible", allFeasible}, {"clips", reports}}.dump(2) << "\n";
+        std::cout << nlohmann::json{{"project", loaded->path}, {"feasible", allFeasible}, {"clips", reports}}.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     else
         std::cout << text.str() << (allFeasible ? "feasible\n" : "NOT feasible\n");
     return allFeasible ? 0 : 1;

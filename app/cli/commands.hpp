@@ -14,6 +14,11 @@ int runSolve(const Arguments& args);
 int runBake(const Arguments& args);
 int runCheck(const Arguments& args);
 int runIk(const Arguments& args);
-int runRender(const Arguments& args); // needs MARIONETTE_HAVE_RENDER
+int runRender(const Arguments& args); // in marionette-render only: it links the renderer
+
+// marionette-cli's `render`: runs marionette-render in this process's place (exec).
+int runRenderProgram(const Arguments& args);
+// marionette-render beside this program or in the installation's libexec folder; empty when absent.
+std::string renderProgramPath();
 
 } // namespace marionette::cli

@@ -53,16 +53,31 @@ std::string describeJoint(const Model& model, const Joint& joint)
     return text.str();
 }
 
-void printTree(const Model& model, int link, int depth, std::ostream& out)
+// Indentation grows with depth up to this many levels; deeper lines say their depth instead, so
+// a long chain prints in linear, not quadratic, space.
+constexpr int maxIndentDepth = 32;
+
+std::string indent(int depth)
 {
-    const Link& l = model.links[link];
-    out << std::string(2 * depth, ' ') << l.name;
-    if (l.mass > 0.0)
-        out << "  " << formatNumber(l.mass) << " kg";
-    out << "\n";
-    for (const int j : l.childJoints) {
-        out << std::string(2 * depth + 2, ' ') << "└ " << describeJoint(model, model.joints[j]) << "\n";
-        printTree(model, model.joints[j].childLink, depth + 2, out);
+    if (depth <= maxIndentDepth)
+        return std::string(2 * depth, ' ');
+    return std::string(2 * maxIndentDepth, ' ') + "[depth " + std::to_string(depth) + "] ";
+}
+
+// The link tree in pre-order (the model's link order), without recursion.
+void printTree(const Model& model, std::ostream& out)
+{
+    std::vector<int> depth(model.links.size(), 1);
+    for (int link = 0; link < model.linkCount(); ++link) {
+        const Link& l = model.links[link];
+        if (l.parentLink >= 0)
+            depth[link] = depth[l.parentLink] + 2;
+        if (l.parentJoint >= 0)
+            out << indent(depth[link] - 1) << "└ " << describeJoint(model, model.joints[l.parentJoint]) << "\n";
+        out << indent(depth[link]) << l.name;
+        if (l.mass > 0.0)
+            out << "  " << formatNumber(l.mass) << " kg";
+        out << "\n";
     }
 }
 
@@ -137,7 +152,7 @@ int runInfo(const Arguments& args)
         for (const auto& loop : model.loopFrames)
             json["loops"].push_back({{"name", loop.name}, {"first", model.links[loop.first].name}, {"second", model.links[loop.second].name}});
         json["unresolved_meshes"] = unresolved;
-        std::cout << json.dump(2) << "\n";
+        std::cout << json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n"; // a file name need not be UTF-8
         return 0;
     }
 
@@ -157,7 +172,7 @@ int runInfo(const Arguments& args)
     for (const auto& loop : model.loopFrames)
         std::cout << "loop '" << loop.name << "': " << model.links[loop.first].name << " ↔ " << model.links[loop.second].name << "\n";
     std::cout << "\ntree:\n";
-    printTree(model, 0, 1, std::cout);
+    printTree(model, std::cout);
     std::cout << "\nunresolved meshes: " << (unresolved.empty() ? "none" : std::to_string(unresolved.size())) << "\n";
     for (const auto& line : unresolved)
         std::cout << "  " << line << "\n";

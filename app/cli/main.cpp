@@ -1,6 +1,7 @@
 // marionette-cli: the command-line face of Marionette's engine.
 
 #include "commands.hpp"
+#include "guard.hpp"
 
 #include <cstring>
 #include <functional>
@@ -26,7 +27,7 @@ const std::vector<Command>& commands()
         {"check", "check that a motion project's clips are feasible for the robot", runCheck},
         {"ik", "batch pose inverse kinematics for one chain, JSON lines on stdin and stdout", runIk},
 #ifdef MARIONETTE_HAVE_RENDER
-        {"render", "render a robot at a pose into PNG files, headless", runRender},
+        {"render", "render a robot at a pose into PNG files, headless", runRenderProgram},
 #endif
     };
     return table;
@@ -62,8 +63,10 @@ int main(int argc, char** argv)
         return 0;
     }
     for (const Command& command : commands()) {
-        if (name == command.name)
-            return command.run(marionette::cli::Arguments(argv + 2, argv + argc));
+        if (name == command.name) {
+            const marionette::cli::Arguments args(argv + 2, argv + argc);
+            return marionette::cli::guardedMain("marionette-cli " + name, args, [&] { return command.run(args); });
+        }
     }
     std::cerr << "marionette-cli: unknown command '" << name << "'\n";
     printUsage(std::cerr);

@@ -90,10 +90,16 @@ void applyPose(const Model& model, const std::string& assignment, Eigen::VectorX
 
 std::pair<int, int> parseSize(const std::string& text)
 {
-    int width = 0, height = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &extra) != 3 || (x != 'x' && x != 'X')
-        || width < 1 || height < 1 || width > 8192 || height > 8192)
+    // digits only, at most 5 of them per side, so no value can wrap (4294967297 is not 1)
+    const auto x = text.find_first_of("xX");
+    auto side = [&](const std::string& digits) {
+        if (digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos)
+            return 0;
+        return std::stoi(digits);
+    };
+    const int width = x == std::string::npos ? 0 : side(text.substr(0, x));
+    const int height = x == std::string::npos ? 0 : side(text.substr(x + 1));
+    if (width < 1 || height < 1 || width > 8192 || height > 8192)
         fail("--size: '" + text + "' is not WxH with 1 ≤ W, H ≤ 8192 (e.g. 1280x720)");
     return {width, height};
 }

@@ -125,7 +125,7 @@ int runSolve(const Arguments& args)
         for (const LevelReport& level : result.levels)
             json["levels"].push_back({{"level", level.level}, {"rows", level.rows}, {"rank", level.rank}, {"rank_defect", level.rankDefect}});
         json["units"] = {{"length", "m"}, {"angle", "rad"}};
-        std::cout << json.dump(2) << "\n";
+        std::cout << json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
         return exitCode;
     }
 

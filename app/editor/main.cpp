@@ -22,6 +22,8 @@
 #include <QTimer>
 
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -153,7 +155,7 @@ int takeScreenshot(marionette::editor::MainWindow& window, const QString& projec
 
 } // namespace
 
-int main(int argc, char** argv)
+static int runEditor(int argc, char** argv)
 {
     if (hasArgument(argc, argv, "--version")) {
         std::printf("marionette %s\n", MARIONETTE_VERSION);
@@ -218,7 +220,15 @@ int main(int argc, char** argv)
     parser.addOption(screenshotOption);
     parser.addOption(sizeOption);
     parser.addPositionalArgument(QStringLiteral("file"), QStringLiteral("A project (.marionette) or a robot (.urdf) to open."), QStringLiteral("[FILE]"));
-    parser.process(application);
+    // not QCommandLineParser::process(), which exits with 1 on a bad option: bad arguments are status 2
+    if (!parser.parse(QCoreApplication::arguments())) {
+        fail(parser.errorText() + QStringLiteral(" (see marionette --help)"));
+        return ExitBadInput;
+    }
+    if (parser.isSet(QStringLiteral("help"))) {
+        std::printf("%s", qPrintable(parser.helpText()));
+        return 0;
+    }
 
     if (screenshot && parser.positionalArguments().size() > 1) {
         fail(QStringLiteral("--screenshot takes one file, got %1").arg(parser.positionalArguments().size()));
@@ -276,4 +286,19 @@ int main(int argc, char** argv)
     if (!file.isEmpty())
         window.openFile(file);
     return application.exec();
+}
+
+// One guard for the whole program: an exception no reader caught becomes status 2 with its reason.
+int main(int argc, char** argv)
+{
+    try {
+        return runEditor(argc, argv);
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "marionette: unexpected error: out of memory\n");
+    } catch (const std::exception& exception) {
+        std::fprintf(stderr, "marionette: unexpected error: %s\n", exception.what());
+    } catch (...) {
+        std::fprintf(stderr, "marionette: unexpected error: unknown exception\n");
+    }
+    return ExitBadInput;
 }

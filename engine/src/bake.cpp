@@ -1,6 +1,7 @@
 // Baking a clip into a joint trajectory.
 
 #include "marionette/bake.hpp"
+#include "marionette/input.hpp"
 
 #include "marionette/kinematics.hpp"
 
@@ -102,6 +103,18 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
     if (std::isnan(options.startTime) || std::isnan(options.endTime) || options.endTime < options.startTime)
         return Error{"", what, "the time range to bake must run forward (from " + formatTime(options.startTime) + " to " + formatTime(options.endTime) + ")"};
 
+    // the frame count is checked in floating point before anything of that size is allocated
+    auto number = [](double value) {
+        std::ostringstream text;
+        text.precision(6);
+        text << value;
+        return text.str();
+    };
+    if (rate > limits::maxSampleRateHz)
+        return Error{"", what, "a bake rate of " + number(rate) + " Hz is above the limit of " + number(limits::maxSampleRateHz) + " Hz (docs/limits.md)"};
+    if (const double samples = clip.playbackDuration() * rate; !(samples < double(limits::maxSamples)))
+        return Error{"", what, formatTime(clip.playbackDuration()) + " of playback at " + number(rate) + " Hz is more than the limit of " +
+                                   std::to_string(limits::maxSamples) + " samples (docs/limits.md)"};
     const int frames = frameCountOf(clip, rate);
     const int dofs = model.dofCount();
     const TaskStack& reference = project.stack.stack;

@@ -26,11 +26,14 @@ Result<ExportSummary> exportClip(const Project& project, const std::shared_ptr<c
         return files.error();
     ExportSummary summary;
     // every file is encoded before the first is written, so a failed encoding writes nothing
-    for (const OutputFile& file : files.value()) {
-        if (auto error = writeFileAtomically(file.path, file.bytes))
-            return *error;
+    // and replaced together, so a CSV never goes with the previous save's .meta.json
+    std::vector<FileContents> contents;
+    for (const OutputFile& file : files.value())
+        contents.push_back(FileContents{file.path, file.bytes});
+    if (auto error = writeFilesAtomically(contents))
+        return *error;
+    for (const OutputFile& file : files.value())
         summary.files.push_back(file.path);
-    }
     summary.report = checkFeasibility(project, *model, baked.value());
     summary.worstResidual = baked->worstResidual(project, &summary.worstTask);
     summary.baked = std::move(baked.value());

@@ -222,6 +222,15 @@ FeasibilityReport checkFeasibility(const Project& project, const Model& model, c
         KinematicsData data(model);
         const Anchor anchor{baked.anchorLink, baked.anchorInWorld};
         IntervalCollector balance(report.violations, baked, ViolationKind::Balance, "center_of_mass", "m");
+        // each sole's outline reduced to its hull once, in its link's frame: a rigid motion and the
+        // projection on the ground are affine, so the hull of the moved points is the hull of the moved
+        // hull vertices, and each frame costs the hull of a few vertices, not of the whole outline
+        std::vector<std::vector<Eigen::Vector2d>> outlines;
+        std::vector<int> contactLinks;
+        for (const ContactSurface& contact : project.contacts) {
+            outlines.push_back(convexHull(contact.polygon));
+            contactLinks.push_back(model.findLink(contact.link));
+        }
         std::vector<Eigen::Vector2d> points;
         for (int f = 0; f < frames; ++f) {
             const auto supporting = supportingContacts(project, model, [&](int t) { return !std::isnan(baked.residuals(t, f)); });
@@ -229,11 +238,10 @@ FeasibilityReport checkFeasibility(const Project& project, const Model& model, c
             placeInWorld(model, data, anchor);
             points.clear();
             for (const int c : supporting) {
-                const ContactSurface& contact = project.contacts[c];
-                const Eigen::Isometry3d& linkInWorld = data.linkInWorld[model.findLink(contact.link)];
-                for (const Eigen::Vector2d& p : contact.polygon)
+                const Eigen::Isometry3d& linkInWorld = data.linkInWorld[contactLinks[c]];
+                for (const Eigen::Vector2d& p : outlines[c])
                     points.push_back((linkInWorld * Eigen::Vector3d(p.x(), p.y(), 0.0)).head<2>());
-                if (contact.polygon.empty())
+                if (outlines[c].empty())
                     points.push_back(linkInWorld.translation().head<2>());
             }
             const Eigen::Vector3d com = data.linkInWorld[0] * centerOfMass(model, data, 0);

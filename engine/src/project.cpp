@@ -3,6 +3,7 @@
 #include "marionette/project.hpp"
 
 #include "marionette/atomic_file.hpp"
+#include "marionette/input.hpp"
 #include "marionette/sha256.hpp"
 #include "marionette/urdf.hpp"
 
@@ -459,8 +460,15 @@ Clip readClip(const Model& model, const StackDocument& stack, const json& value,
     clip.duration = positiveAt(member(value, "duration_s", path), child(path, "duration_s"));
     if (value.contains("frame_rate_hz"))
         clip.frameRate = positiveAt(value["frame_rate_hz"], child(path, "frame_rate_hz"));
+    if (clip.frameRate > limits::maxSampleRateHz)
+        fail(child(path, "frame_rate_hz"), "above the limit of " + std::to_string(int(limits::maxSampleRateHz)) + " Hz (docs/limits.md)");
     if (value.contains("speed"))
         clip.speed = positiveAt(value["speed"], child(path, "speed"));
+    // playback frames, counted before anything allocates them (an editor's timeline, a render)
+    if (!(clip.duration / clip.speed * clip.frameRate < double(limits::maxSamples)))
+        fail(child(path, value.contains("speed") ? "speed" : "duration_s"),
+             "playing " + std::to_string(clip.duration) + " s at speed " + std::to_string(clip.speed) + " and " + std::to_string(clip.frameRate) +
+                 " Hz makes more than the limit of " + std::to_string(limits::maxSamples) + " frames (docs/limits.md)");
     if (value.contains("loop"))
         clip.loop = booleanAt(value["loop"], child(path, "loop"));
     const std::string keysPath = child(path, "keyframes");
@@ -480,32 +488,6 @@ Clip readClip(const Model& model, const StackDocument& stack, const json& value,
     std::stable_sort(clip.keyframes.begin(), clip.keyframes.end(), [](const Keyframe& a, const Keyframe& b) { return a.time < b.time; });
     clip.extra = unknownMembers(value, {"id", "name", "duration_s", "frame_rate_hz", "speed", "loop", "keyframes"});
     return clip;
-}
-
-std::size_t lineColumnOf(const std::string& text, std::size_t byte, std::size_t& column)
-{
-    byte = std::min(byte, text.size());
-    std::size_t line = 1;
-    column = 1;
-    for (std::size_t i = 0; i + 1 < byte; ++i) {
-        if (text[i] == '\n') {
-            ++line;
-            column = 1;
-        } else {
-            ++column;
-        }
-    }
-    return line;
-}
-
-std::string parseReason(const std::string& what)
-{
-    // "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error while ..."
-    const auto syntax = what.find("syntax error");
-    std::string reason = syntax != std::string::npos ? what.substr(syntax) : what;
-    if (reason.find("unexpected end of input") != std::string::npos)
-        reason = "the file ends too early (truncated?): " + reason;
-    return "not valid JSON: " + reason;
 }
 
 } // namespace
@@ -843,6 +825,8 @@ Result<Project> projectFromJson(const json& doc, const Model& model, const std::
             const json& e = objectAt(doc["export"], "export");
             if (e.contains("rate_hz"))
                 project.exports.rate = positiveAt(e["rate_hz"], "export.rate_hz");
+            if (project.exports.rate > limits::maxSampleRateHz)
+                fail("export.rate_hz", "above the limit of " + std::to_string(int(limits::maxSampleRateHz)) + " Hz (docs/limits.md)");
             project.exports.extra = unknownMembers(e, {"rate_hz"});
         }
         if (doc.contains("editor"))
@@ -857,21 +841,45 @@ Result<Project> projectFromJson(const json& doc, const Model& model, const std::
     }
 }
 
+namespace {
+
+// A keyframe joint that neither the robot nor the project's own record of the robot's joints
+// knows is a mistake in the file (a typo), not a joint the URDF lost: an error, not a warning.
+std::optional<Error> checkKeyframeJoints(const json& doc, const Model& model, const std::string& path)
+{
+    std::set<std::string> recorded;
+    if (doc.contains("robot") && doc["robot"].is_object() && doc["robot"].contains("joints") && doc["robot"]["joints"].is_array())
+        for (const json& joint : doc["robot"]["joints"])
+            if (joint.is_object() && joint.contains("name") && joint["name"].is_string())
+                recorded.insert(joint["name"].get<std::string>());
+    if (!doc.contains("clips") || !doc["clips"].is_array())
+        return std::nullopt; // the reader says what is wrong
+    const json& clips = doc["clips"];
+    for (std::size_t c = 0; c < clips.size(); ++c) {
+        if (!clips[c].is_object() || !clips[c].contains("keyframes") || !clips[c]["keyframes"].is_array())
+            continue;
+        const json& keys = clips[c]["keyframes"];
+        for (std::size_t k = 0; k < keys.size(); ++k) {
+            if (!keys[k].is_object() || !keys[k].contains("joints") || !keys[k]["joints"].is_object())
+                continue;
+            for (auto it = keys[k]["joints"].begin(); it != keys[k]["joints"].end(); ++it)
+                if (model.findJoint(it.key()) < 0 && !recorded.count(it.key()))
+                    return Error{path, "clips[" + std::to_string(c) + "].keyframes[" + std::to_string(k) + "].joints." + it.key(),
+                                 "the robot has no joint '" + it.key() + "' and the project never recorded one of that name"};
+        }
+    }
+    return std::nullopt;
+}
+
+} // namespace
+
 Result<LoadedProject> readProject(const std::string& text, const std::string& path, const ProjectLoadOptions& options)
 {
-    json doc;
-    try {
-        doc = json::parse(text);
-    } catch (const json::parse_error& error) {
-        std::size_t column = 0;
-        const std::size_t line = lineColumnOf(text, error.byte, column);
-        return Error{path, "line " + std::to_string(line) + ", column " + std::to_string(column), parseReason(error.what())};
-    } catch (const json::exception& error) {
-        // e.g. a number too large for a double ("1e999"), which the parser reports without a place
-        const std::string what = error.what();
-        const auto bracket = what.find("] ");
-        return Error{path, "", "not valid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2))};
-    }
+    // nesting, duplicate keys and numbers out of range are errors with their line and column
+    auto parsed = parseJson(text, path);
+    if (!parsed)
+        return parsed.error();
+    json doc = std::move(parsed.value());
     auto migrated = migrateProject(std::move(doc), path);
     if (!migrated)
         return migrated.error();
@@ -951,6 +959,8 @@ Result<LoadedProject> readProject(const std::string& text, const std::string& pa
             pruneMissingJoints(doc["stack"], model, savedJoints, result.warnings, path);
     }
 
+    if (auto error = checkKeyframeJoints(doc, model, path))
+        return *error;
     auto project = projectFromJson(doc, model, path);
     if (!project)
         return project.error();

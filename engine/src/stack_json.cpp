@@ -1,5 +1,7 @@
 #include "marionette/stack_json.hpp"
 
+#include "marionette/input.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -207,9 +209,10 @@ std::optional<Error> Reader::task(const json& value, const std::string& path, Ta
     if (auto e = boolean(value, "enabled", path, out.enabled))
         return e;
     if (value.contains("level")) {
-        if (!value["level"].is_number_integer())
-            return error(path + ".level", "expected an integer");
-        out.level = value["level"].get<int>();
+        const auto level = integerIn(value["level"], 0, 1000);
+        if (!level)
+            return error(path + ".level", "expected an integer from 0 to 1000");
+        out.level = static_cast<int>(*level);
         if (out.level < 1 && out.kind != TaskKind::LoopClosure)
             return error(path + ".level", "levels start at 1 (loop closures always come first)");
     }
@@ -353,9 +356,10 @@ std::optional<Error> Reader::options(const json& value, const std::string& path,
         return error(path, "expected an object");
     const int n = m_model.dofCount();
     if (value.contains("max_iterations")) {
-        if (!value["max_iterations"].is_number_integer() || value["max_iterations"].get<long>() < 0)
-            return error(path + ".max_iterations", "expected a non-negative integer");
-        out.maxIterations = value["max_iterations"].get<int>();
+        const auto iterations = integerIn(value["max_iterations"], 0, limits::maxIterations);
+        if (!iterations)
+            return error(path + ".max_iterations", "expected a whole number from 0 to " + std::to_string(limits::maxIterations) + " (the limit)");
+        out.maxIterations = static_cast<int>(*iterations);
     }
     if (value.contains("tolerance")) {
         if (auto e = number(value["tolerance"], path + ".tolerance", out.tolerance))
@@ -553,6 +557,9 @@ Result<StackDocument> stackFromJson(const Model& model, const nlohmann::json& js
     StackDocument document;
     if (!json.contains("tasks") || !json["tasks"].is_array())
         return reader.error("tasks", "expected an array of tasks");
+    if (json["tasks"].size() > limits::maxStackTasks)
+        return reader.error("tasks", std::to_string(json["tasks"].size()) + " tasks, more than the limit of " + std::to_string(limits::maxStackTasks) +
+                                         " in one stack (docs/limits.md)");
     std::set<std::string> ids;
     const auto& tasks = json["tasks"];
     for (std::size_t i = 0; i < tasks.size(); ++i) {
@@ -572,16 +579,10 @@ Result<StackDocument> stackFromJson(const Model& model, const nlohmann::json& js
 
 Result<nlohmann::json> readJsonFile(const std::string& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return Error{path, "", "cannot open the file"};
-    try {
-        return nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& error) {
-        return Error{path, "byte " + std::to_string(error.byte), std::string("invalid JSON: ") + error.what()};
-    } catch (const nlohmann::json::exception& error) { // e.g. a number too large for a double
-        return Error{path, "", std::string("invalid JSON: ") + error.what()};
-    }
+    const auto text = readInputFile(path, "JSON file");
+    if (!text)
+        return text.error();
+    return parseJson(text.value(), path); // nesting, duplicate keys and number range checked
 }
 
 Result<StackDocument> readStackFile(const Model& model, const std::string& path)

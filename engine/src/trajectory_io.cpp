@@ -370,10 +370,11 @@ std::optional<Error> writeTrajectory(const std::string& path, const Model& model
     auto files = writer->encode(path, model, baked);
     if (!files)
         return files.error();
+    // replaced together: a glTF never goes with the previous save's .bin
+    std::vector<FileContents> contents;
     for (const OutputFile& file : files.value())
-        if (auto error = writeFileAtomically(file.path, file.bytes))
-            return error;
-    return std::nullopt;
+        contents.push_back(FileContents{file.path, file.bytes});
+    return writeFilesAtomically(contents);
 }
 
 Result<Clip> readCsvClip(std::istream& in, const std::string& file, const Model& model, const Eigen::VectorXd& neutral, const std::string& clipId,

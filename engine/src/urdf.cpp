@@ -3,6 +3,8 @@
 
 #include "marionette/urdf.hpp"
 
+#include "marionette/input.hpp"
+
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
@@ -91,11 +93,17 @@ public:
             return fail(lineOf(robot), std::string("not a URDF: the root element is <") + robot->Name() + ">, expected <robot>");
         if (const char* name = robot->Attribute("name"))
             scan.robotName = name;
+        if (auto error = checkText(robot))
+            return error;
 
         int linkOrder = 0;
         int jointOrder = 0;
         for (const auto* element = robot->FirstChildElement(); element; element = element->NextSiblingElement()) {
             const std::string_view tag = element->Name();
+            if (tag == "link" && scan.links.size() >= limits::maxLinks)
+                return fail(lineOf(element), "more than " + std::to_string(limits::maxLinks) + " links, the limit (docs/limits.md)");
+            if (auto error = checkText(element))
+                return error;
             if (tag == "link") {
                 if (auto error = checkLink(element, scan, linkOrder++))
                     return error;
@@ -113,6 +121,27 @@ public:
     }
 
 private:
+    // Names, URIs and every other attribute of an element and its descendants must be UTF-8:
+    // they end up in JSON, which holds nothing else. An iterative walk (no recursion on depth).
+    std::optional<Error> checkText(const tinyxml2::XMLElement* top) const
+    {
+        std::vector<const tinyxml2::XMLElement*> pending{top};
+        while (!pending.empty()) {
+            const tinyxml2::XMLElement* element = pending.back();
+            pending.pop_back();
+            if (!isUtf8(element->Name()))
+                return fail(lineOf(element), "an element name is not UTF-8 text ('" + escapeNonUtf8(element->Name()) + "')");
+            for (const auto* attribute = element->FirstAttribute(); attribute; attribute = attribute->Next())
+                if (!isUtf8(attribute->Name()) || !isUtf8(attribute->Value()))
+                    return fail(describe(element, ""), std::string("attribute ") + escapeNonUtf8(attribute->Name()) + " is not UTF-8 text ('" +
+                                                           escapeNonUtf8(attribute->Value()) + "'): save the file as UTF-8");
+            if (element != top || std::string_view(element->Name()) != "robot")
+                for (const auto* child = element->FirstChildElement(); child; child = child->NextSiblingElement())
+                    pending.push_back(child);
+        }
+        return std::nullopt;
+    }
+
     static std::string attr(const tinyxml2::XMLElement* element, const char* name)
     {
         const char* value = element->Attribute(name);
@@ -325,15 +354,19 @@ private:
         }
         // with one parent per link, links the root does not reach lie on a cycle
         std::set<std::string> reached;
+        std::multimap<std::string, std::string> childrenOf; // link → child links, so the walk stays O(n log n)
+        for (const auto& [joint, parent] : scan.jointParent)
+            childrenOf.emplace(parent, scan.jointChild.at(joint));
         if (!roots.empty()) {
             std::vector<std::string> stack{roots.front()};
             while (!stack.empty()) {
                 const std::string link = stack.back();
                 stack.pop_back();
                 reached.insert(link);
-                for (const auto& [joint, parent] : scan.jointParent)
-                    if (parent == link && !reached.count(scan.jointChild.at(joint)))
-                        stack.push_back(scan.jointChild.at(joint));
+                const auto [first, last] = childrenOf.equal_range(link);
+                for (auto child = first; child != last; ++child)
+                    if (!reached.count(child->second))
+                        stack.push_back(child->second);
             }
         }
         for (const auto& [link, info] : scan.links) {
@@ -547,36 +580,61 @@ struct Builder {
     std::map<std::string, int> linkIndex;
     std::map<std::string, int> jointIndex;
 
-    void addLink(const urdf::LinkConstSharedPtr& link, int parentJoint, int parentLink)
+    // The link tree from `root` in depth-first pre-order, each joint just before its child link,
+    // with an explicit stack: a chain of 100,000 links must not overflow the call stack.
+    void addTree(const urdf::LinkConstSharedPtr& root)
+    {
+        struct Step {
+            urdf::LinkConstSharedPtr link; // the link to add, or
+            urdf::JointSharedPtr joint;    // the joint to add (then its child link), or
+            int parentLink = -1;
+            int finish = -1; // the link whose subtree is complete
+        };
+        std::vector<Step> pending{{root, nullptr, -1, -1}};
+        while (!pending.empty()) {
+            Step step = std::move(pending.back());
+            pending.pop_back();
+            if (step.finish >= 0) {
+                model.links[step.finish].subtreeEnd = model.linkCount();
+                continue;
+            }
+            int parentJoint = -1;
+            urdf::LinkConstSharedPtr link = step.link;
+            if (step.joint) {
+                parentJoint = addJoint(*step.joint, step.parentLink);
+                model.links[step.parentLink].childJoints.push_back(parentJoint);
+                link = source.getLink(step.joint->child_link_name);
+                model.joints[parentJoint].childLink = model.linkCount();
+            }
+            const int index = addLink(*link, parentJoint, step.parentLink);
+            pending.push_back(Step{nullptr, nullptr, -1, index});
+            // children in the order their joints appear in the file
+            std::vector<urdf::JointSharedPtr> children = link->child_joints;
+            std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) { return scan.joints.at(a->name).order < scan.joints.at(b->name).order; });
+            for (auto child = children.rbegin(); child != children.rend(); ++child)
+                pending.push_back(Step{nullptr, *child, index, -1});
+        }
+    }
+
+    int addLink(const urdf::Link& link, int parentJoint, int parentLink)
     {
         const int index = model.linkCount();
-        linkIndex[link->name] = index;
+        linkIndex[link.name] = index;
         Link& out = model.links.emplace_back();
-        out.name = link->name;
+        out.name = link.name;
         out.parentJoint = parentJoint;
         out.parentLink = parentLink;
-        if (link->inertial) {
-            const Eigen::Isometry3d frame = toIsometry(link->inertial->origin);
-            out.mass = link->inertial->mass;
+        if (link.inertial) {
+            const Eigen::Isometry3d frame = toIsometry(link.inertial->origin);
+            out.mass = link.inertial->mass;
             out.centerOfMass = frame.translation();
-            const auto& i = *link->inertial;
+            const auto& i = *link.inertial;
             Eigen::Matrix3d inertia;
             inertia << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
             out.inertia = frame.linear() * inertia * frame.linear().transpose();
         }
-        addGeometry(*link, out);
-
-        // children in the order their joints appear in the file
-        std::vector<urdf::JointSharedPtr> children = link->child_joints;
-        std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) { return scan.joints.at(a->name).order < scan.joints.at(b->name).order; });
-        for (const auto& joint : children) {
-            const int jointIdx = addJoint(*joint, index);
-            model.links[index].childJoints.push_back(jointIdx);
-            const urdf::LinkConstSharedPtr child = source.getLink(joint->child_link_name);
-            addLink(child, jointIdx, index);
-            model.joints[jointIdx].childLink = linkIndex.at(child->name);
-        }
-        model.links[index].subtreeEnd = model.linkCount();
+        addGeometry(link, out);
+        return index;
     }
 
     void addGeometry(const urdf::Link& link, Link& out)
@@ -742,7 +800,7 @@ Result<LoadedModel> loadUrdfString(std::string_view xml, const std::string& sour
     Builder builder{*parsed, scan, sourceName, baseDir, options, {}, {}, {}, {}};
     builder.model.name = parsed->getName();
     builder.model.sourcePath = sourceName;
-    builder.addLink(parsed->getRoot(), -1, -1);
+    builder.addTree(parsed->getRoot());
     if (auto error = builder.assignDofs())
         return *error;
     builder.findLoopFrames();
@@ -757,20 +815,11 @@ Result<LoadedModel> loadUrdfString(std::string_view xml, const std::string& sour
 
 Result<LoadedModel> loadUrdfFile(const std::string& path, const UrdfOptions& options)
 {
-    std::error_code error;
-    if (!fs::exists(path, error))
-        return Error{path, "", "no such file"};
-    if (fs::is_directory(path, error))
-        return Error{path, "", "is a folder, not a URDF file"};
-    std::ifstream stream(path, std::ios::binary);
-    if (!stream)
-        return Error{path, "", "cannot be opened for reading"};
-    std::stringstream buffer;
-    buffer << stream.rdbuf();
-    if (stream.bad())
-        return Error{path, "", "could not be read"};
+    const auto text = readInputFile(path, "URDF file"); // regular files of bounded size only
+    if (!text)
+        return text.error();
     const std::string folder = fs::absolute(fs::path(path)).parent_path().string();
-    return loadUrdfString(buffer.str(), path, folder, options);
+    return loadUrdfString(text.value(), path, folder, options);
 }
 
 } // namespace marionette

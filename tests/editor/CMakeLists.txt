@@ -5,3 +5,5 @@ marionette_add_test(test_editor SOURCES test_editor.cpp LIBS marionette_editor)
 marionette_add_test(test_timeline SOURCES test_timeline.cpp dialogs.hpp LIBS marionette_editor)
 target_compile_definitions(test_timeline PRIVATE MARIONETTE_CLI="$<TARGET_FILE:marionette-cli>" MARIONETTE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_timeline marionette-cli)
+# The editor over the bad-input table: each bad robot or project shows the error, the document stays.
+marionette_add_test(test_editor_bad_input SOURCES test_editor_bad_input.cpp LIBS marionette_editor)
