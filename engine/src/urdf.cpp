@@ -3,6 +3,8 @@
 
 #include "marionette/urdf.hpp"
 
+#include "marionette/xacro.hpp"
+
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
@@ -76,6 +78,8 @@ struct Scan {
     std::map<std::string, ElementInfo> joints;
     std::map<std::string, std::string> jointParent; // joint → parent link
     std::map<std::string, std::string> jointChild;  // joint → child link
+    std::set<std::string> unboundedLimits;           // revolute/prismatic joints whose <limit> has no lower nor upper
+    std::vector<std::string> linksWithoutInertial;   // links with geometry but no <inertial>, in file order
 };
 
 class Validator {
@@ -193,7 +197,10 @@ private:
         scan.links[name] = ElementInfo{link->GetLineNum(), order};
         const std::string owner = "link '" + name + "'";
 
-        if (const auto* inertial = link->FirstChildElement("inertial")) {
+        const auto* inertial = link->FirstChildElement("inertial");
+        if (!inertial && (link->FirstChildElement("visual") || link->FirstChildElement("collision")))
+            scan.linksWithoutInertial.push_back(name);
+        if (inertial) {
             if (auto error = checkOrigin(inertial, owner))
                 return error;
             const auto* mass = inertial->FirstChildElement("mass");
@@ -268,6 +275,9 @@ private:
                     return error;
             if ((type == "revolute" || type == "prismatic") && limit->DoubleAttribute("lower") > limit->DoubleAttribute("upper"))
                 return fail(describe(limit, owner), "the lower limit is above the upper limit");
+            // closed-loop mechanisms often give only effort and velocity: urdfdom would read 0 … 0
+            if ((type == "revolute" || type == "prismatic") && !limit->Attribute("lower") && !limit->Attribute("upper"))
+                scan.unboundedLimits.insert(name);
         } else if (type == "revolute" || type == "prismatic") {
             return fail(where, "a " + type + " joint needs a <limit> element");
         }
@@ -502,6 +512,30 @@ std::string resolveResourceUri(std::string_view uriView, const std::string& urdf
 
 namespace {
 
+// Why a URI did not resolve: its package is nowhere to be found, or the file is absent.
+// Fills `resource`'s package fields and returns the reason as a sentence.
+std::string unresolvedReason(const std::string& uri, const std::string& urdfDir, const UrdfOptions& options, UnresolvedResource& resource)
+{
+    const std::string packagePrefix = "package://";
+    if (uri.rfind(packagePrefix, 0) != 0 || uri.size() <= packagePrefix.size() || uri[packagePrefix.size()] == '/')
+        return "file absent";
+    const std::string rest = uri.substr(packagePrefix.size());
+    const std::string package = rest.substr(0, rest.find('/'));
+    resource.package = package;
+    std::vector<fs::path> candidates = packageRoots(options);
+    const std::vector<fs::path> up = ancestors(urdfDir);
+    candidates.insert(candidates.end(), up.begin(), up.end());
+    std::error_code error;
+    for (const auto& root : candidates) {
+        if (fs::is_directory(root / package, error))
+            return "file absent (package '" + package + "' found at " + (root / package).lexically_normal().string() + ")";
+        if (root.filename() == package && fs::is_directory(root, error))
+            return "file absent (package '" + package + "' found at " + root.lexically_normal().string() + ")";
+    }
+    resource.packageNotFound = true;
+    return "package '" + package + "' not found (add the folder that holds it with --package-path or ROS_PACKAGE_PATH)";
+}
+
 Geometry convertGeometry(const urdf::GeometrySharedPtr& source, const std::string& urdfDir, const UrdfOptions& options)
 {
     Geometry geometry;
@@ -544,6 +578,7 @@ struct Builder {
     const UrdfOptions& options;
     Model model;
     std::vector<Warning> warnings;
+    std::vector<UnresolvedResource> unresolved;
     std::map<std::string, int> linkIndex;
     std::map<std::string, int> jointIndex;
 
@@ -601,7 +636,7 @@ struct Builder {
                 if (!material->texture_filename.empty()) {
                     v.texturePath = resolveResourceUri(material->texture_filename, urdfDir, options);
                     if (v.texturePath.empty())
-                        warnings.push_back(Warning{file, "link '" + link.name + "'", "texture '" + material->texture_filename + "' does not resolve to a file"});
+                        warnUnresolved(link.name, material->texture_filename, "texture", "texture");
                 }
             }
             warnIfUnresolved(link.name, v.geometry, "visual");
@@ -620,7 +655,14 @@ struct Builder {
     void warnIfUnresolved(const std::string& link, const Geometry& geometry, const char* kind)
     {
         if (geometry.type == GeometryType::Mesh && geometry.meshPath.empty())
-            warnings.push_back(Warning{file, "link '" + link + "'", std::string(kind) + " mesh '" + geometry.meshUri + "' does not resolve to a file"});
+            warnUnresolved(link, geometry.meshUri, kind, std::string(kind) + " mesh");
+    }
+
+    void warnUnresolved(const std::string& link, const std::string& uri, const char* use, const std::string& what)
+    {
+        UnresolvedResource& resource = unresolved.emplace_back(UnresolvedResource{link, uri, use, {}, false});
+        const std::string reason = unresolvedReason(uri, urdfDir, options, resource);
+        warnings.push_back(Warning{file, "link '" + link + "'", what + " '" + uri + "' does not resolve to a file: " + reason});
     }
 
     int addJoint(const urdf::Joint& joint, int parentLink)
@@ -645,6 +687,12 @@ struct Builder {
                 out.limits.lower = joint.limits->lower;
                 out.limits.upper = joint.limits->upper;
             }
+            if (scan.unboundedLimits.count(joint.name)) {
+                out.limits.lower = -std::numeric_limits<double>::infinity();
+                out.limits.upper = std::numeric_limits<double>::infinity();
+                warnings.push_back(Warning{file, "joint '" + joint.name + "' at line " + std::to_string(scan.joints.at(joint.name).line),
+                                           "the <limit> has neither lower nor upper: the joint is unlimited in position (velocity and effort kept)"});
+            }
             if (joint.limits->velocity > 0.0)
                 out.limits.velocity = joint.limits->velocity;
             if (joint.limits->effort > 0.0)
@@ -656,9 +704,22 @@ struct Builder {
     // Degrees of freedom in pre-order of the joints; mimics resolved to their (transitive) leader.
     std::optional<Error> assignDofs()
     {
+        // a movable joint that mimics a joint turned fixed (a reduced model) moves on its own
+        std::set<std::string> ownDof;
         for (int j = 0; j < model.jointCount(); ++j) {
-            const urdf::JointConstSharedPtr source_joint = source.getJoint(model.joints[j].name);
-            if (model.joints[j].movable() && !source_joint->mimic) {
+            const urdf::JointConstSharedPtr sourceJoint = source.getJoint(model.joints[j].name);
+            if (!model.joints[j].movable() || !sourceJoint->mimic)
+                continue;
+            const urdf::JointConstSharedPtr leader = source.getJoint(sourceJoint->mimic->joint_name);
+            if (leader && leader->type == urdf::Joint::FIXED) {
+                ownDof.insert(sourceJoint->name);
+                warnings.push_back(Warning{file, "joint '" + sourceJoint->name + "' at line " + std::to_string(scan.joints.at(sourceJoint->name).line),
+                                           "mimics the fixed joint '" + leader->name + "': the <mimic> is ignored and the joint moves on its own"});
+            }
+        }
+        for (int j = 0; j < model.jointCount(); ++j) {
+            const urdf::JointConstSharedPtr sourceJoint = source.getJoint(model.joints[j].name);
+            if (model.joints[j].movable() && (!sourceJoint->mimic || ownDof.count(sourceJoint->name))) {
                 model.joints[j].dof = model.dofCount();
                 model.dofJoints.push_back(j);
             }
@@ -666,17 +727,21 @@ struct Builder {
         for (int j = 0; j < model.jointCount(); ++j) {
             Joint& joint = model.joints[j];
             const urdf::JointConstSharedPtr sourceJoint = source.getJoint(joint.name);
-            if (!sourceJoint->mimic)
+            if (!sourceJoint->mimic || ownDof.count(sourceJoint->name))
                 continue;
             const std::string where = "joint '" + joint.name + "' at line " + std::to_string(scan.joints.at(joint.name).line);
+            if (!joint.movable()) {
+                // reduced models turn joints fixed and keep their <mimic>; check_urdf accepts them
+                warnings.push_back(Warning{file, where, "a fixed joint cannot mimic another joint: its <mimic> of '" +
+                                                            sourceJoint->mimic->joint_name + "' is ignored"});
+                continue;
+            }
             joint.mimicOf = jointIndex.at(sourceJoint->mimic->joint_name);
-            if (!joint.movable())
-                return Error{file, where, "a fixed joint cannot mimic another joint"};
             double multiplier = 1.0;
             double offset = 0.0;
             urdf::JointConstSharedPtr current = sourceJoint;
             std::set<std::string> visited;
-            while (current->mimic) {
+            while (current->mimic && !ownDof.count(current->name)) {
                 if (!visited.insert(current->name).second)
                     return Error{file, where, "the mimic relations form a cycle"};
                 offset = multiplier * current->mimic->offset + offset;
@@ -698,13 +763,41 @@ struct Builder {
         const std::string prefix = "closing_";
         for (const Link& link : model.links) {
             const std::string& name = link.name;
-            if (name.rfind(prefix, 0) != 0 || name.size() < prefix.size() + 3 || name.compare(name.size() - 2, 2, "_1") != 0)
+            if (name.rfind(prefix, 0) != 0 || name.size() < prefix.size() + 3)
+                continue;
+            const bool first = name.compare(name.size() - 2, 2, "_1") == 0;
+            const bool second = name.compare(name.size() - 2, 2, "_2") == 0;
+            if (!first && !second)
                 continue;
             const std::string loop = name.substr(prefix.size(), name.size() - prefix.size() - 2);
-            const int second = model.findLink(prefix + loop + "_2");
-            if (second >= 0)
-                model.loopFrames.push_back(Model::LoopFrames{loop, model.findLink(name), second});
+            const std::string partner = prefix + loop + (first ? "_2" : "_1");
+            const int partnerLink = model.findLink(partner);
+            if (partnerLink < 0)
+                warnings.push_back(Warning{file, "link '" + name + "' at line " + std::to_string(scan.links.at(name).line),
+                                           "the loop frame has no partner '" + partner + "': loop '" + loop + "' is not closed"});
+            else if (first)
+                model.loopFrames.push_back(Model::LoopFrames{loop, model.findLink(name), partnerLink});
         }
+    }
+
+    // warnings about the mass: links without inertials, a robot without any mass
+    void checkMass()
+    {
+        if (!scan.linksWithoutInertial.empty()) {
+            std::string list;
+            for (std::size_t i = 0; i < scan.linksWithoutInertial.size(); ++i) {
+                if (i == 6) {
+                    list += ", …";
+                    break;
+                }
+                list += (i ? ", '" : "'") + scan.linksWithoutInertial[i] + "'";
+            }
+            const std::size_t count = scan.linksWithoutInertial.size();
+            warnings.push_back(Warning{file, "", std::to_string(count) + (count == 1 ? " link has" : " links have") +
+                                                     " geometry but no <inertial> (mass 0 kg): " + list});
+        }
+        if (model.totalMass <= 0.0)
+            warnings.push_back(Warning{file, "", "the robot has no mass (0 kg): its centre of mass is undefined and centre-of-mass tasks are meaningless"});
     }
 };
 
@@ -739,7 +832,7 @@ Result<LoadedModel> loadUrdfString(std::string_view xml, const std::string& sour
         return Error{sourceName, "", reason};
     }
 
-    Builder builder{*parsed, scan, sourceName, baseDir, options, {}, {}, {}, {}};
+    Builder builder{*parsed, scan, sourceName, baseDir, options, {}, {}, {}, {}, {}};
     builder.model.name = parsed->getName();
     builder.model.sourcePath = sourceName;
     builder.addLink(parsed->getRoot(), -1, -1);
@@ -748,10 +841,12 @@ Result<LoadedModel> loadUrdfString(std::string_view xml, const std::string& sour
     builder.findLoopFrames();
     for (const Link& link : builder.model.links)
         builder.model.totalMass += link.mass;
+    builder.checkMass();
 
     LoadedModel loaded;
     loaded.model = std::make_shared<const Model>(std::move(builder.model));
     loaded.warnings = std::move(builder.warnings);
+    loaded.unresolved = std::move(builder.unresolved);
     return loaded;
 }
 
@@ -762,6 +857,13 @@ Result<LoadedModel> loadUrdfFile(const std::string& path, const UrdfOptions& opt
         return Error{path, "", "no such file"};
     if (fs::is_directory(path, error))
         return Error{path, "", "is a folder, not a URDF file"};
+    const std::string folder = fs::absolute(fs::path(path)).parent_path().string();
+    if (isXacroFile(path)) {
+        const auto expanded = expandXacro(path, options.packagePaths);
+        if (!expanded)
+            return expanded.error();
+        return loadUrdfString(expanded.value(), path, folder, options);
+    }
     std::ifstream stream(path, std::ios::binary);
     if (!stream)
         return Error{path, "", "cannot be opened for reading"};
@@ -769,7 +871,6 @@ Result<LoadedModel> loadUrdfFile(const std::string& path, const UrdfOptions& opt
     buffer << stream.rdbuf();
     if (stream.bad())
         return Error{path, "", "could not be read"};
-    const std::string folder = fs::absolute(fs::path(path)).parent_path().string();
     return loadUrdfString(buffer.str(), path, folder, options);
 }
 

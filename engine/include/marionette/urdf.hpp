@@ -19,9 +19,22 @@ struct UrdfOptions {
     bool useRosPackagePath = true; // also search the folders listed in $ROS_PACKAGE_PATH
 };
 
+// A mesh or texture URI that names no existing file, and why.
+struct UnresolvedResource {
+    std::string link;            // the link whose visual, collision or material names it
+    std::string uri;             // as written in the URDF
+    std::string use;             // "visual", "collision" or "texture"
+    std::string package;         // PKG of package://PKG/..., empty otherwise
+    bool packageNotFound = false; // true: no package root holds PKG; false: the file itself is absent
+};
+
 struct LoadedModel {
     std::shared_ptr<const Model> model;
-    std::vector<Warning> warnings; // unresolved meshes and textures, each naming the link and URI
+    // Everything the loader accepted but a person should know, each naming the element: unresolved
+    // meshes and textures, a <mimic> ignored on a fixed joint, a <limit> without bounds (unlimited),
+    // links without inertials, a robot without mass, a closing_* frame without its partner.
+    std::vector<Warning> warnings;
+    std::vector<UnresolvedResource> unresolved; // the unresolved meshes and textures among the warnings
 };
 
 // Loads a URDF file. Errors name the file, the element (with its line) and the reason.
