@@ -73,7 +73,8 @@ int runInfo(const Arguments& args)
     ArgumentParser parser("marionette-cli info", "marionette-cli info ROBOT.urdf [--package-path DIR]... [--json]\n\n"
                                                  "Prints the link tree, the joints with their type, axis and limits (rad or m), mimic\n"
                                                  "relations, the degrees of freedom, the total mass (kg), the centre of mass at the\n"
-                                                 "zero pose (m, in the root link's frame) and the meshes that do not resolve.");
+                                                 "zero pose (m, in the root link's frame), the meshes that do not resolve and every warning\n"
+                                                 "(ignored <mimic> on fixed joints, limits without bounds, missing inertials, unpaired loop frames).");
     parser.addOption("--package-path", "a package root for package:// URIs (repeatable)", "DIR");
     parser.addFlag("--json", "print one JSON object instead of text");
     if (const auto done = parser.parseCommand(args, 1, "one URDF file"))
@@ -94,9 +95,15 @@ int runInfo(const Arguments& args)
     forwardKinematics(model, data, Eigen::VectorXd::Zero(model.dofCount()));
     const Eigen::Vector3d com = model.totalMass > 0.0 ? centerOfMass(model, data, 0) : Eigen::Vector3d::Zero();
 
+    // every warning as "place: reason"; the unresolved meshes and textures also on their own
+    std::vector<std::string> warnings;
     std::vector<std::string> unresolved;
-    for (const Warning& warning : loaded->warnings)
-        unresolved.push_back(warning.where + ": " + warning.reason);
+    for (const Warning& warning : loaded->warnings) {
+        const std::string line = warning.where.empty() ? warning.reason : warning.where + ": " + warning.reason;
+        warnings.push_back(line);
+        if (warning.reason.find("does not resolve to a file") != std::string::npos)
+            unresolved.push_back(line);
+    }
 
     if (parser.has("--json")) {
         nlohmann::json json;
@@ -137,6 +144,7 @@ int runInfo(const Arguments& args)
         for (const auto& loop : model.loopFrames)
             json["loops"].push_back({{"name", loop.name}, {"first", model.links[loop.first].name}, {"second", model.links[loop.second].name}});
         json["unresolved_meshes"] = unresolved;
+        json["warnings"] = warnings;
         std::cout << json.dump(2) << "\n";
         return 0;
     }
@@ -160,6 +168,9 @@ int runInfo(const Arguments& args)
     printTree(model, 0, 1, std::cout);
     std::cout << "\nunresolved meshes: " << (unresolved.empty() ? "none" : std::to_string(unresolved.size())) << "\n";
     for (const auto& line : unresolved)
+        std::cout << "  " << line << "\n";
+    std::cout << "\nwarnings: " << (warnings.empty() ? "none" : std::to_string(warnings.size())) << "\n";
+    for (const auto& line : warnings)
         std::cout << "  " << line << "\n";
     return 0;
 }

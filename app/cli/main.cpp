@@ -25,6 +25,8 @@ const std::vector<Command>& commands()
         {"bake", "sample a clip of a motion project into a trajectory file", runBake},
         {"check", "check that a motion project's clips are feasible for the robot", runCheck},
         {"ik", "batch pose inverse kinematics for one chain, JSON lines on stdin and stdout", runIk},
+        {"setup", "classify a robot, find its feet, hands and head, print its default stack", runSetup},
+        {"new", "write a motion project for a robot with its automatic setup", runNew},
 #ifdef MARIONETTE_HAVE_RENDER
         {"render", "render a robot at a pose into PNG files, headless", runRender},
 #endif
