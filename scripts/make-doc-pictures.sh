@@ -49,8 +49,10 @@ render kid-kick resources/projects/kid_kick.marionette --clip kick --frames 114:
 
 # the editor on its bundled sample project
 "$editor" --screenshot "$out_dir/editor.png" --size 1280x800 resources/projects/kid_wave.marionette >/dev/null
+# the Robot setup dialog on the bundled humanoid fresh from its URDF
+"$editor" --screenshot "$out_dir/robot-setup.png" --robot-setup robots/kid/kid.urdf >/dev/null
 
-for picture in kid-iso kid-front kid-pose arm7 rhomboid kid-kick editor; do
+for picture in kid-iso kid-front kid-pose arm7 rhomboid kid-kick editor robot-setup; do
   file="$out_dir/$picture.png"
   [ -s "$file" ] || { echo "make-doc-pictures: $file was not written" >&2; exit 1; }
   echo "$file $(stat -c %s "$file")"

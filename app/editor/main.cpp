@@ -4,6 +4,7 @@
 #include <marionette/editor/analysis.hpp>
 #include <marionette/editor/document.hpp>
 #include <marionette/editor/mainwindow.hpp>
+#include <marionette/editor/robotsetupdialog.hpp>
 #include <marionette/editor/viewport.hpp>
 
 #include <QApplication>
@@ -23,6 +24,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -95,7 +97,7 @@ private:
 
 // Writes the window as it looks once the project's meshes are in, the first frame is drawn and
 // the background feasibility check of the current clip is done.
-int takeScreenshot(marionette::editor::MainWindow& window, const QString& project, const QString& output, const QSize& size)
+int takeScreenshot(marionette::editor::MainWindow& window, const QString& project, const QString& output, const QSize& size, bool robotSetup)
 {
     auto* dismisser = new DialogDismisser(&window);
     window.resize(size);
@@ -125,7 +127,15 @@ int takeScreenshot(marionette::editor::MainWindow& window, const QString& projec
         std::fprintf(stderr, "marionette: the window cannot be %dx%d (its docks need at least %dx%d); the screenshot is %dx%d\n",
                      size.width(), size.height(), window.minimumSizeHint().width(), window.minimumSizeHint().height(),
                      window.width(), window.height());
-    const QImage image = window.grab().toImage();
+    // --robot-setup: the Robot setup dialog over the window instead of the window
+    std::unique_ptr<marionette::editor::RobotSetupDialog> setupDialog;
+    if (robotSetup && window.document()) {
+        setupDialog = std::make_unique<marionette::editor::RobotSetupDialog>(*window.document(), &window);
+        setupDialog->show();
+        for (int i = 0; i < 10; ++i)
+            QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    }
+    const QImage image = setupDialog ? setupDialog->grab().toImage() : window.grab().toImage();
     if (image.isNull()) {
         fail(QStringLiteral("cannot write %1: the window could not be grabbed").arg(output));
         return ExitFailure;
@@ -216,7 +226,10 @@ int main(int argc, char** argv)
                                         QStringLiteral("1280x800"));
     parser.addOption(packagePath);
     parser.addOption(screenshotOption);
+    const QCommandLineOption robotSetupOption(QStringList{QStringLiteral("robot-setup")},
+                                              QStringLiteral("With --screenshot: save the Robot setup dialog of FILE instead of the window."));
     parser.addOption(sizeOption);
+    parser.addOption(robotSetupOption);
     parser.addPositionalArgument(QStringLiteral("file"), QStringLiteral("A project (.marionette) or a robot (.urdf) to open."), QStringLiteral("[FILE]"));
     parser.process(application);
 
@@ -261,7 +274,7 @@ int main(int argc, char** argv)
             fail(QStringLiteral("cannot take a screenshot of %1: no such file").arg(file));
             return ExitFailure;
         }
-        return takeScreenshot(window, QFileInfo(file).canonicalFilePath(), output, *size);
+        return takeScreenshot(window, QFileInfo(file).canonicalFilePath(), output, *size, parser.isSet(robotSetupOption));
     }
 
     window.show();

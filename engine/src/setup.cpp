@@ -346,19 +346,17 @@ Eigen::Vector2d centroid(const std::vector<Eigen::Vector2d>& polygon)
     return std::abs(area) < 1e-12 ? mean : Eigen::Vector2d(weighted / (3.0 * area));
 }
 
-Foot makeFoot(const Analysis& a, const End& end, std::vector<Warning>& warnings)
+Foot makeFoot(const Analysis& a, const End& end)
 {
     const Model& model = a.model;
     Foot foot;
     foot.link = pickByName(model, end.body, {"sole", "foot"}, -1);
     const bool soleFrame = foot.link >= 0 && contains(model.links[foot.link].name, "sole");
     std::vector<Eigen::Vector3d> bodyPoints;
-    bool exact = true;
     for (const int link : end.body) {
         const auto points = a.worldPoints(link);
         if (!a.points[link].empty())
             bodyPoints.insert(bodyPoints.end(), points.begin() + 1, points.end());
-        exact = exact && a.exactPoints[link];
     }
     if (bodyPoints.empty())
         bodyPoints.push_back(a.origin(end.start));
@@ -396,7 +394,7 @@ Foot makeFoot(const Analysis& a, const End& end, std::vector<Warning>& warnings)
     for (const auto& p : contact)
         for (const auto& q : contact)
             extent = std::max(extent, (p - q).norm());
-    foot.flat = soleFrame || extent >= 0.02;
+    foot.flat = soleFrame || extent >= 0.04; // a ball or a tip is a point foot
     const Eigen::Isometry3d rootInLink = linkInRoot.inverse();
     if (soleFrame) {
         foot.soleInLink = Eigen::Vector3d::Zero();
@@ -406,9 +404,6 @@ Foot makeFoot(const Analysis& a, const End& end, std::vector<Warning>& warnings)
     const double soleZ = (linkInRoot * foot.soleInLink).z();
     for (const auto& p : contact)
         foot.contactInLink.push_back(rootInLink * Eigen::Vector3d(p.x(), p.y(), soleZ));
-    if (contact.size() < 3 && !exact)
-        warnings.push_back(Warning{model.sourcePath, "link '" + model.links[foot.link].name + "'",
-                                   "the foot's geometry is neither primitives nor STL meshes: its contact is taken as the sole point only"});
     return foot;
 }
 
@@ -428,6 +423,40 @@ int toolLink(const Analysis& a, const End& end)
 std::string name(const Model& model, int link) { return link >= 0 ? model.links[link].name : std::string("(none)"); }
 
 } // namespace
+
+Foot footOfLink(const Model& model, int link)
+{
+    const Analysis a(model);
+    // the rigid body of the link: up to the child of its last movable joint, then everything fixed below
+    int start = link;
+    while (start > 0 && !a.movable(start))
+        start = model.links[start].parentLink;
+    End end;
+    end.start = start;
+    std::vector<int> stack{start};
+    while (!stack.empty()) {
+        const int current = stack.back();
+        stack.pop_back();
+        end.body.push_back(current);
+        for (const int joint : model.links[current].childJoints)
+            if (!model.joints[joint].movable())
+                stack.push_back(model.joints[joint].childLink);
+    }
+    std::sort(end.body.begin(), end.body.end());
+    // the chosen link first, so that a name match elsewhere in the body does not replace it
+    end.body.erase(std::remove(end.body.begin(), end.body.end(), link), end.body.end());
+    end.body.insert(end.body.begin(), link);
+    Foot foot = makeFoot(a, end);
+    if (foot.link != link) {
+        // the link itself is the sole frame when named otherwise: move the sole into its frame
+        const Eigen::Isometry3d otherInLink = a.data.linkInRoot[link].inverse() * a.data.linkInRoot[foot.link];
+        foot.soleInLink = otherInLink * foot.soleInLink;
+        for (auto& corner : foot.contactInLink)
+            corner = otherInLink * corner;
+        foot.link = link;
+    }
+    return foot;
+}
 
 std::string_view toString(RobotKind kind)
 {
@@ -455,7 +484,6 @@ bool robotKindFromString(std::string_view text, RobotKind& kind)
 RobotRoles detectRoles(const Model& model)
 {
     RobotRoles roles;
-    std::vector<Warning> ignored;
     if (model.dofCount() == 0) {
         roles.notes.push_back("no movable joint: nothing to pose");
         return roles;
@@ -497,9 +525,8 @@ RobotRoles detectRoles(const Model& model)
         roles.kind = legs.size() == 2 ? RobotKind::Humanoid : legs.size() == 4 ? RobotKind::Quadruped : RobotKind::MultiLegged;
         roles.trunk = trunk;
         roles.base = trunk;
-        std::vector<Warning> warnings;
         for (const End* leg : legs)
-            roles.feet.push_back(makeFoot(a, *leg, warnings));
+            roles.feet.push_back(makeFoot(a, *leg));
         roles.notes.push_back(std::to_string(legs.size()) + " legs reach the ground below '" + name(model, trunk) + "'");
         if (roles.kind == RobotKind::Humanoid) {
             const bool firstLeft = soleInRoot(a, roles.feet[0]).y() >= soleInRoot(a, roles.feet[1]).y();
@@ -572,8 +599,7 @@ RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::
 {
     RobotSetup setup;
     setup.roles = roles;
-    const Analysis a(model);
-    setup.restPose = restPose.size() == model.dofCount() ? model.clamp(restPose) : a.q0;
+    setup.restPose = restPose.size() == model.dofCount() ? model.clamp(restPose) : model.clamp(Eigen::VectorXd::Zero(model.dofCount()));
     KinematicsData data(model);
     forwardKinematics(model, data, setup.restPose);
 
@@ -588,7 +614,7 @@ RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::
     } else {
         setup.anchor.link = roles.kind == RobotKind::Wheeled || roles.kind == RobotKind::Arm ? roles.base : 0;
         if (roles.kind == RobotKind::Wheeled)
-            ground = a.zmin;
+            ground = Analysis(model).zmin; // the wheels' lowest points
     }
     setup.anchor.linkInWorld = Eigen::Translation3d(0.0, 0.0, -ground) * data.linkInRoot[setup.anchor.link];
     const int base = setup.anchor.link;
@@ -703,12 +729,17 @@ RobotSetup setupRobot(const Model& model, const Srdf* srdf)
         setup.warnings.push_back(Warning{model.sourcePath, "", std::string("no ") + (roles.leftHand < 0 ? "left/right hands" : "head") +
                                                              " found: edit the roles in the Robot setup dialog"});
     // contact warnings from the feet
+    bool pointContacts = false;
+    for (const Foot& foot : roles.feet)
+        pointContacts = pointContacts || (foot.flat && foot.contactInLink.size() < 3);
+    if (!pointContacts)
+        return setup;
     const Analysis a(model);
     for (const Foot& foot : roles.feet) {
         bool exact = true;
         for (int l = foot.link; l >= 0 && !a.movable(l); l = model.links[l].parentLink)
             exact = exact && a.exactPoints[l];
-        if (foot.contactInLink.size() < 3 && !exact)
+        if (foot.flat && foot.contactInLink.size() < 3 && !exact)
             setup.warnings.push_back(Warning{model.sourcePath, "link '" + model.links[foot.link].name + "'",
                                              "the foot's meshes cannot be read for its contact (only STL can): the support is taken at the sole point"});
     }

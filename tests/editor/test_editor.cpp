@@ -7,6 +7,7 @@
 #include <marionette/editor/document.hpp>
 #include <marionette/editor/mainwindow.hpp>
 #include <marionette/editor/panels.hpp>
+#include <marionette/editor/robotsetupdialog.hpp>
 #include <marionette/editor/viewport.hpp>
 
 #include <QAbstractButton>
@@ -310,10 +311,13 @@ void TestEditor::badFilesLeaveTheDocumentIntact()
     QVERIFY2(message.contains("truncated.marionette"), qPrintable(message));
     QCOMPARE(w.window.document(), before);
 
-    // a URDF whose mesh is missing opens, after the offer of a package path is declined
+    // a URDF whose mesh is missing opens at once; a notice that does not block says why
     QVERIFY(w.open(QString::fromStdString(test::testDataPath("urdf/unresolved_mesh.urdf"))));
-    QVERIFY2(w.dialog.contains("do not resolve"), qPrintable(w.dialog));
+    QVERIFY2(w.dialog.isEmpty(), qPrintable(w.dialog));
     QCOMPARE(w.document().model().linkCount(), 2);
+    const auto* notice = w.window.findChild<RobotNotice*>();
+    QVERIFY(notice && notice->isVisible() && !notice->isModal());
+    QVERIFY2(notice->text().contains("package 'nowhere_description' not found"), qPrintable(notice->text()));
 }
 
 void TestEditor::saveAndReopen()

@@ -16,3 +16,4 @@ target_compile_definitions(make_sample_projects PRIVATE MARIONETTE_ROBOTS_DIR="$
 marionette_warnings(make_sample_projects)
 marionette_add_test(test_project SOURCES test_project.cpp LIBS marionette_engine)
 marionette_add_test(test_lenient SOURCES test_lenient.cpp LIBS marionette_engine)
+marionette_add_test(test_setup SOURCES test_setup.cpp LIBS marionette_engine)

@@ -91,6 +91,10 @@ struct RobotSetup {
 // their link frame only.
 RobotRoles detectRoles(const Model& model);
 
+// The foot a link makes (its sole point and contact polygon from the geometry of the link and of
+// the links fixed to it), for roles edited by hand.
+Foot footOfLink(const Model& model, int link);
+
 // The anchor, support polygon and default stack for these roles. `restPose` (one value per degree
 // of freedom) replaces the zero pose as the posture target when given.
 RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::VectorXd& restPose = {});

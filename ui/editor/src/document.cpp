@@ -1,6 +1,7 @@
 #include "marionette/editor/document.hpp"
 
 #include <marionette/bake.hpp>
+#include <marionette/srdf.hpp>
 #include <marionette/urdf.hpp>
 
 #include <QFileInfo>
@@ -65,7 +66,8 @@ Result<std::unique_ptr<Document>> Document::open(const QString& path, const QStr
     for (const QString& root : packagePaths)
         roots.push_back(root.toStdString());
     const std::string file = path.toStdString();
-    if (path.endsWith(QLatin1String(".urdf"), Qt::CaseInsensitive) || path.endsWith(QLatin1String(".xml"), Qt::CaseInsensitive)) {
+    if (path.endsWith(QLatin1String(".urdf"), Qt::CaseInsensitive) || path.endsWith(QLatin1String(".xml"), Qt::CaseInsensitive) ||
+        path.endsWith(QLatin1String(".xacro"), Qt::CaseInsensitive)) {
         UrdfOptions options;
         options.packagePaths = roots;
         auto loaded = loadUrdfFile(file, options);
@@ -79,6 +81,20 @@ Result<std::unique_ptr<Document>> Document::open(const QString& path, const QStr
         bound.model = loaded->model;
         bound.warnings = loaded->warnings;
         bound.project.packagePaths = roots;
+        // a bare robot gets the automatic setup: feet pinned, balance, hands ready (setup.hpp)
+        std::optional<Srdf> srdf;
+        if (const std::string srdfPath = findSrdfBeside(file); !srdfPath.empty()) {
+            if (auto read = readSrdfFile(srdfPath)) {
+                srdf = std::move(read.value());
+                const auto checked = checkSrdf(*loaded->model, *srdf, srdfPath);
+                bound.warnings.insert(bound.warnings.end(), checked.begin(), checked.end());
+            } else {
+                bound.warnings.push_back(read.error());
+            }
+        }
+        const RobotSetup setup = setupRobot(*loaded->model, srdf ? &*srdf : nullptr);
+        applySetup(*loaded->model, setup, bound.project);
+        bound.warnings.insert(bound.warnings.end(), setup.warnings.begin(), setup.warnings.end());
         return std::unique_ptr<Document>(new Document(std::move(bound), QString()));
     }
     ProjectLoadOptions options;
@@ -253,6 +269,20 @@ Result<SolveResult> Document::solveFrom(const StackDocument& stack, const Eigen:
     SolverOptions options = stack.options;
     options.timeBudgetMs = std::min(options.timeBudgetMs, budgetMs);
     return m_solver.solve(stack.stack, seed, options);
+}
+
+void Document::applyRobotSetup(const RobotSetup& setup)
+{
+    Project withSetup = m_project;
+    applySetup(*m_model, setup, withSetup);
+    m_project.extra["setup"] = withSetup.extra["setup"];
+    m_project.contacts = withSetup.contacts;
+    DocumentState next = state();
+    next.stack = withSetup.stack;
+    next.anchorLink = withSetup.anchorLink;
+    next.anchorInWorld = withSetup.anchorInWorld;
+    next.q = setup.restPose;
+    pushState(tr("Robot setup"), solvedState(std::move(next)));
 }
 
 DocumentState Document::solvedState(DocumentState state)

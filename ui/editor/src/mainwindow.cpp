@@ -6,6 +6,7 @@
 #include "marionette/editor/document.hpp"
 #include "marionette/editor/exportdialog.hpp"
 #include "marionette/editor/panels.hpp"
+#include "marionette/editor/robotsetupdialog.hpp"
 #include "marionette/editor/timeline.hpp"
 #include "marionette/editor/viewport.hpp"
 
@@ -175,12 +176,12 @@ void MainWindow::createActions()
 
     QMenu* file = menuBar()->addMenu(tr("&File"));
     QAction* newAction = action(file, tr("&New from URDF…"), QKeySequence::New, [this] {
-        const QString path = QFileDialog::getOpenFileName(this, tr("New project from a robot"), QString(), tr("URDF (*.urdf *.xml)"));
+        const QString path = QFileDialog::getOpenFileName(this, tr("New project from a robot"), QString(), tr("URDF (*.urdf *.xml *.xacro)"));
         if (!path.isEmpty())
             openFile(path);
     });
     QAction* openAction = action(file, tr("&Open…"), QKeySequence::Open, [this] {
-        const QString path = QFileDialog::getOpenFileName(this, tr("Open"), QString(), tr("Marionette projects and robots (*.marionette *.urdf)"));
+        const QString path = QFileDialog::getOpenFileName(this, tr("Open"), QString(), tr("Marionette projects and robots (*.marionette *.urdf *.xacro)"));
         if (!path.isEmpty())
             openFile(path);
     });
@@ -267,6 +268,11 @@ void MainWindow::createActions()
             m_document->setAnchor(m_document->selectedLink());
     });
     action(robot, tr("&Remove Selected Task"), QKeySequence::Delete, [this] { m_taskPanel->removeSelected(); });
+    robot->addSeparator();
+    action(robot, tr("Robot &Setup…"), QKeySequence(), [this] {
+        if (m_document)
+            RobotSetupDialog(*m_document, this).exec();
+    });
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     action(help, tr("&Keyboard Shortcuts"), QKeySequence::HelpContents, [this] {
@@ -316,30 +322,22 @@ bool MainWindow::openFile(const QString& path)
         return false;
     }
     std::unique_ptr<Document> document = std::move(opened.value());
-    // meshes that do not resolve: offer a package root, then open again with it
-    bool unresolved = false;
-    for (const Warning& warning : document->warnings())
-        unresolved = unresolved || warning.reason.find("does not resolve") != std::string::npos;
-    if (unresolved && path.endsWith(QLatin1String(".urdf"), Qt::CaseInsensitive)) {
-        QMessageBox question(QMessageBox::Question, tr("Meshes not found"),
-                             tr("Some meshes of %1 do not resolve (package:// URIs need their package roots). "
-                                "Add a package folder?").arg(QFileInfo(path).fileName()),
-                             QMessageBox::Yes | QMessageBox::No, this);
-        question.setDetailedText(QString::fromStdString(document->warnings().front().message()));
-        if (question.exec() == QMessageBox::Yes) {
-            const QString folder = QFileDialog::getExistingDirectory(this, tr("Package root"));
-            if (!folder.isEmpty()) {
-                setPackagePaths(m_packagePaths + QStringList{folder});
-                if (auto again = Document::open(path, m_packagePaths))
-                    document = std::move(again.value());
-            }
-        }
-    }
     m_autoSave->discard(); // the document it replaces was saved or its changes discarded
     if (document->robotChanges().changed)
         statusBar()->showMessage(tr("The robot changed since the project was saved: %1").arg(QString::fromStdString(document->robotChanges().summary())), 15000);
+    const std::vector<Warning> warnings = document->warnings();
     setDocument(std::move(document));
     addRecent(QFileInfo(path).absoluteFilePath());
+    // drawn already: the warnings (missing meshes with the reason) in a notice that does not block
+    if (!warnings.empty()) {
+        auto* notice = new RobotNotice(QFileInfo(path).fileName(), warnings, this);
+        connect(notice, &RobotNotice::packagePathChosen, this, [this, path](const QString& folder) {
+            setPackagePaths(m_packagePaths + QStringList{folder});
+            if (m_document && !m_document->isModified())
+                openFile(path);
+        });
+        notice->show();
+    }
     return true;
 }
 

@@ -9,6 +9,7 @@
 
 #include <marionette/kinematics.hpp>
 #include <marionette/project.hpp>
+#include <marionette/setup.hpp>
 #include <marionette/solver.hpp>
 
 #include <QObject>
@@ -101,6 +102,9 @@ public:
     void unpinLink(int link);
     std::string pinOf(int link) const; // the pin task's id, empty when the link is not pinned
     void setAnchor(int link);
+    // Replaces the anchor, its placement, the stack (loop closures kept) and the pose by a robot
+    // setup (engine/setup.hpp), as one undo entry; the roles are saved with the project.
+    void applyRobotSetup(const RobotSetup& setup);
 
     // Sets one joint value (forward kinematics); with `resolve` the stack is solved again so
     // that pinned tasks hold, with the joint kept as set where the stack allows.

@@ -1,0 +1,242 @@
+// The editor with a bare robot: the automatic setup applied on opening (feet pinned, balance,
+// hands ready), dragging a hand keeps the feet and the balance, the Robot setup dialog edits the
+// roles as one undo entry, and the notice after opening lists every warning without blocking.
+
+#include "dialogs.hpp"
+#include "requireshared.hpp"
+#include "testsupport.hpp"
+
+#include <marionette/editor/document.hpp>
+#include <marionette/editor/mainwindow.hpp>
+#include <marionette/editor/robotsetupdialog.hpp>
+#include <marionette/editor/viewport.hpp>
+
+#include <QApplication>
+#include <QComboBox>
+#include <QLineEdit>
+#include <QtTest>
+
+namespace test = marionette::test;
+using namespace marionette;
+using namespace marionette::editor;
+
+class TestRobotSetup : public QObject {
+    Q_OBJECT
+
+private slots:
+    void initTestCase();
+    void bareRobotGetsTheSetup();
+    void dragKeepsFeetAndBalance_data();
+    void dragKeepsFeetAndBalance();
+    void mouseDragOfAHandKeepsTheFeet();
+    void dialogEditsTheRoles();
+    void noticeListsEveryWarningWithoutBlocking();
+};
+
+namespace {
+
+std::unique_ptr<Document> openDocument(const std::string& path)
+{
+    auto opened = Document::open(QString::fromStdString(path));
+    if (!opened)
+        qFatal("%s", opened.error().message().c_str());
+    return std::move(opened.value());
+}
+
+std::string robotFile(const QString& path, bool shared)
+{
+    if (shared)
+        return test::sharedRobotPath(path);
+    if (path.startsWith("tests:"))
+        return test::testDataPath(path.mid(6).toUtf8().constData());
+    return test::robotPath(path.toUtf8().constData());
+}
+
+std::vector<Eigen::Vector2d> supportOf(const Document& document)
+{
+    auto roles = projectRoles(document.model(), document.project());
+    if (!roles)
+        qFatal("%s", roles.error().message().c_str());
+    return buildSetup(document.model(), roles.value()).supportPolygon;
+}
+
+} // namespace
+
+void TestRobotSetup::initTestCase() { test::failOnUnexpectedWarnings(); }
+
+void TestRobotSetup::bareRobotGetsTheSetup()
+{
+    const auto document = openDocument(test::robotPath("kid/kid.urdf"));
+    const Model& model = document->model();
+    QCOMPARE(model.links[document->anchorLink()].name, std::string("l_sole"));
+    for (const char* id : {"right_foot", "balance", "left_hand", "right_hand", "head", "rest"})
+        QVERIFY2(document->stack().find(id), id);
+    // standing on the ground, with the saved roles
+    QVERIFY(std::abs(document->linkInWorld(model.findLink("l_sole")).translation().z()) < 1e-9);
+    QVERIFY(std::abs(document->linkInWorld(model.findLink("r_sole")).translation().z()) < 1e-9);
+    const auto roles = projectRoles(model, document->project());
+    QVERIFY(roles.ok());
+    QVERIFY(roles->kind == RobotKind::Humanoid);
+    // an arm: the base is the anchor and the tool's pose is a task
+    const auto arm = openDocument(test::robotPath("arm7/arm7.urdf"));
+    QCOMPARE(arm->model().links[arm->anchorLink()].name, std::string("base_link"));
+    QVERIFY(arm->stack().find("tool_tool0"));
+}
+
+void TestRobotSetup::dragKeepsFeetAndBalance_data()
+{
+    QTest::addColumn<QString>("path");
+    QTest::addColumn<bool>("shared");
+    QTest::newRow("kid") << "kid/kid.urdf" << false;
+    QTest::newRow("biped (hand-written)") << "tests:urdf/setup/biped.urdf" << false;
+    QTest::newRow("dog (hand-written)") << "tests:urdf/setup/dog.urdf" << false;
+    QTest::newRow("wolfgang") << "wolfgang/wolfgang_description/urdf/robot.urdf" << true;
+    QTest::newRow("icub") << "icub/example-robot-data/robots/icub_description/robots/icub.urdf" << true;
+    QTest::newRow("solo12") << "solo12/example-robot-data/robots/solo_description/robots/solo12.urdf" << true;
+}
+
+void TestRobotSetup::dragKeepsFeetAndBalance()
+{
+    QFETCH(QString, path);
+    QFETCH(bool, shared);
+    if (shared)
+        MARIONETTE_REQUIRE_SHARED_ROBOTS();
+    const auto document = openDocument(robotFile(path, shared));
+    const Model& model = document->model();
+    const auto roles = projectRoles(model, document->project());
+    QVERIFY(roles.ok());
+    const std::vector<Eigen::Vector2d> support = supportOf(*document);
+    std::vector<std::string> dragged;
+    for (const char* id : {"left_hand", "right_hand"})
+        if (document->stack().find(id))
+            dragged.push_back(id);
+    if (dragged.empty())
+        dragged.push_back("trunk");
+    QVERIFY(document->stack().find(dragged.front()));
+    std::vector<Eigen::Isometry3d> feet;
+    for (const Foot& foot : roles->feet)
+        feet.push_back(document->linkInWorld(foot.link));
+    int dragId = 1000;
+    for (const std::string& id : dragged) {
+        for (int axis = 0; axis < 3; ++axis) {
+            for (const double step : {0.05, -0.05}) {
+                const Task start = *document->stack().find(id);
+                const Eigen::Isometry3d base = document->linkInWorld(start.base);
+                // one drag of 10 updates, 5 cm along a world axis in all
+                ++dragId;
+                for (int k = 1; k <= 10; ++k)
+                    document->moveTarget(id, start.targetPosition + base.linear().transpose() * (k * step / 10 * Eigen::Vector3d::Unit(axis)), dragId);
+                const QString row = QString("%1 %2 %3 cm").arg(QString::fromStdString(id)).arg("xyz"[axis]).arg(step * 100);
+                for (std::size_t i = 0; i < feet.size(); ++i) {
+                    const Foot& foot = roles->feet[i];
+                    const Eigen::Isometry3d now = document->linkInWorld(foot.link);
+                    const double moved = (now * foot.soleInLink - feet[i] * foot.soleInLink).norm();
+                    const double turned = Eigen::AngleAxisd(feet[i].linear().transpose() * now.linear()).angle();
+                    QVERIFY2(moved < 1e-6, qPrintable(row + QString(": %1 moved %2 m").arg(QString::fromStdString(model.links[foot.link].name)).arg(moved)));
+                    if (foot.flat)
+                        QVERIFY2(turned < 1e-6, qPrintable(row + QString(": %1 turned %2 rad").arg(QString::fromStdString(model.links[foot.link].name)).arg(turned)));
+                }
+                const Eigen::Vector3d com = document->linkInWorld(0) * centerOfMass(model, document->kinematics(), 0);
+                QVERIFY2(insidePolygon(support, com.head<2>(), 1e-6), qPrintable(row + QString(": centre of mass at %1 %2 m").arg(com.x()).arg(com.y())));
+                document->undoStack()->undo(); // the drag is one entry: back to the start
+                QVERIFY(document->stack().find(id)->targetPosition.isApprox(start.targetPosition, 1e-12));
+            }
+        }
+    }
+}
+
+void TestRobotSetup::mouseDragOfAHandKeepsTheFeet()
+{
+    MainWindow window;
+    window.resize(1200, 800);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.openFile(QString::fromStdString(test::robotPath("kid/kid.urdf"))));
+    Viewport& viewport = *window.viewport();
+    viewport.waitForMeshes();
+    Document& document = *window.document();
+    viewport.setViewPreset(QStringLiteral("front"));
+    render::Camera camera = viewport.camera();
+    const int hand = document.model().findLink("l_hand");
+    camera.target = document.linkInWorld(hand).translation();
+    camera.distance = 0.3;
+    viewport.setCamera(camera);
+    const auto pixel = viewport.project(document.linkInWorld(hand).translation());
+    QVERIFY(pixel);
+    const QPoint from = pixel->toPoint();
+    const Eigen::Isometry3d rSole = document.linkInWorld(document.model().findLink("r_sole"));
+    const Eigen::Vector3d before = document.linkInWorld(hand).translation();
+    QTest::mousePress(&viewport, Qt::LeftButton, Qt::NoModifier, from);
+    for (int k = 1; k <= 10; ++k) {
+        QMouseEvent move(QEvent::MouseMove, QPointF(from + QPoint(0, -8 * k)), viewport.mapToGlobal(QPointF(from + QPoint(0, -8 * k))), Qt::NoButton,
+                         Qt::LeftButton, Qt::NoModifier);
+        QApplication::sendEvent(&viewport, &move);
+    }
+    QTest::mouseRelease(&viewport, Qt::LeftButton, Qt::NoModifier, from + QPoint(0, -80));
+    const Eigen::Vector3d after = document.linkInWorld(hand).translation();
+    QVERIFY2(after.z() - before.z() > 0.02, qPrintable(QString("the hand rose %1 m").arg(after.z() - before.z())));
+    const Eigen::Isometry3d rSoleAfter = document.linkInWorld(document.model().findLink("r_sole"));
+    QVERIFY((rSoleAfter.translation() - rSole.translation()).norm() < 1e-6);
+    QVERIFY(Eigen::AngleAxisd(rSole.linear().transpose() * rSoleAfter.linear()).angle() < 1e-6);
+}
+
+void TestRobotSetup::dialogEditsTheRoles()
+{
+    const auto document = openDocument(test::testDataPath("urdf/setup/biped.urdf"));
+    const Model& model = document->model();
+    RobotSetupDialog dialog(*document);
+    QCOMPARE(dialog.combo("kind")->currentText(), QString("humanoid"));
+    QCOMPARE(dialog.combo("left_hand")->currentText(), QString("LeftHand"));
+    QCOMPARE(dialog.list("feet")->text(), QString("LeftFoot, RightFoot"));
+    // the robot is drawn: the picture is not one flat colour
+    const QImage picture = dialog.preview();
+    QVERIFY(!picture.isNull());
+    const QRgb corner = picture.pixel(0, 0);
+    int different = 0;
+    for (int y = 0; y < picture.height(); y += 4)
+        for (int x = 0; x < picture.width(); x += 4)
+            different += picture.pixel(x, y) != corner ? 1 : 0;
+    QVERIFY2(different > 200, qPrintable(QString("%1 pixels differ from the background").arg(different)));
+    // the left hand becomes the forearm: one undo entry
+    const int entries = document->undoStack()->count();
+    dialog.combo("left_hand")->setCurrentText("LeftForeArm");
+    dialog.list("tools")->setText("LeftForeArm, RightHand");
+    QVERIFY(dialog.apply());
+    QCOMPARE(document->undoStack()->count(), entries + 1);
+    QCOMPARE(document->stack().find("left_hand")->link, model.findLink("LeftForeArm"));
+    QCOMPARE(model.links[projectRoles(model, document->project())->leftHand].name, std::string("LeftForeArm"));
+    document->undoStack()->undo();
+    QCOMPARE(document->stack().find("left_hand")->link, model.findLink("LeftHand"));
+    // a role naming no link is refused with the reason
+    dialog.list("feet")->setText("LeftFoot, NoSuchFoot");
+    QVERIFY(!dialog.apply());
+    QVERIFY(!dialog.roles().ok());
+    QCOMPARE(QString::fromStdString(dialog.roles().error().reason), QString("the robot has no link 'NoSuchFoot'"));
+}
+
+void TestRobotSetup::noticeListsEveryWarningWithoutBlocking()
+{
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QString seen;
+    const QPointer<QTimer> dismisser = test::answerNextDialog({QStringLiteral("No")}, &seen);
+    window.setPackagePaths({QString::fromStdString(test::testDataPath("urdf/packages"))});
+    QVERIFY(window.openFile(QString::fromStdString(test::testDataPath("urdf/lenient/missing_meshes.urdf"))));
+    QVERIFY2(seen.isEmpty(), qPrintable(seen)); // nothing modal came up
+    if (dismisser)
+        dismisser->deleteLater();
+    QVERIFY(window.document()); // the robot is there at once
+    const auto notices = window.findChildren<RobotNotice*>();
+    QCOMPARE(notices.size(), 1);
+    const RobotNotice* notice = notices.front();
+    QVERIFY(notice->isVisible() && !notice->isModal());
+    const QString text = notice->text();
+    QVERIFY2(text.contains("package 'nowhere_description' not found"), qPrintable(text));
+    QVERIFY2(text.contains("absent.stl' does not resolve to a file: file absent (package 'demo_description' found at"), qPrintable(text));
+    QVERIFY2(text.contains("meshes/arm_collision.stl' does not resolve to a file: file absent"), qPrintable(text));
+    QVERIFY(notice->findChild<QPushButton*>("addPackagePath"));
+}
+
+QTEST_MAIN(TestRobotSetup)
+#include "test_robot_setup.moc"

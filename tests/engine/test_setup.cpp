@@ -1,0 +1,362 @@
+// Automatic robot setup: every bundled and third-party robot gets the roles a person would give it,
+// stands on the ground, and its default stack keeps the feet pinned and the centre of mass over
+// the support polygon while a hand (or the trunk) is dragged. SRDF roles win; xacro runs.
+
+#include "requireshared.hpp"
+#include "testsupport.hpp"
+
+#include <marionette/kinematics.hpp>
+#include <marionette/project.hpp>
+#include <marionette/setup.hpp>
+#include <marionette/solver.hpp>
+#include <marionette/srdf.hpp>
+#include <marionette/urdf.hpp>
+#include <marionette/xacro.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace test = marionette::test;
+using namespace marionette;
+
+class TestSetup : public QObject {
+    Q_OBJECT
+
+private slots:
+    void roles_data();
+    void roles();
+    void standsOnTheGround_data();
+    void standsOnTheGround();
+    void draggingKeepsFeetAndBalance_data();
+    void draggingKeepsFeetAndBalance();
+    void rolesRoundTripThroughAProject();
+    void srdfRolesWin();
+    void srdfErrorsNameThePlace();
+    void xacroRunsTheUsersProgram();
+    void xacroWithoutProgramSaysHowToConvert();
+    void polygonInside();
+};
+
+namespace {
+
+struct Robot {
+    QString path;
+    bool shared = false;
+};
+
+std::string robotFile(const Robot& robot)
+{
+    return robot.shared ? test::sharedRobotPath(robot.path) : robot.path.startsWith("tests:") ? test::testDataPath(robot.path.mid(6).toUtf8().constData())
+                                                                                                : test::robotPath(robot.path.toUtf8().constData());
+}
+
+std::shared_ptr<const Model> loadRobot(const Robot& robot)
+{
+    auto loaded = loadUrdfFile(robotFile(robot));
+    if (!loaded)
+        qFatal("%s", loaded.error().message().c_str());
+    return loaded->model;
+}
+
+QString linkName(const Model& model, int link) { return link >= 0 ? QString::fromStdString(model.links[link].name) : QString(); }
+
+QStringList linkNames(const Model& model, const std::vector<int>& links)
+{
+    QStringList names;
+    for (const int link : links)
+        names << linkName(model, link);
+    return names;
+}
+
+// The legged robots of the tests: the URDF and whether it lies in ../shared/robots.
+void addLeggedRows()
+{
+    QTest::addColumn<QString>("path");
+    QTest::addColumn<bool>("shared");
+    QTest::newRow("kid") << "kid/kid.urdf" << false;
+    QTest::newRow("biped (hand-written)") << "tests:urdf/setup/biped.urdf" << false;
+    QTest::newRow("dog (hand-written)") << "tests:urdf/setup/dog.urdf" << false;
+    QTest::newRow("wolfgang") << "wolfgang/wolfgang_description/urdf/robot.urdf" << true;
+    QTest::newRow("icub") << "icub/example-robot-data/robots/icub_description/robots/icub.urdf" << true;
+    QTest::newRow("icub_reduced") << "icub/example-robot-data/robots/icub_description/robots/icub_reduced.urdf" << true;
+    QTest::newRow("solo12") << "solo12/example-robot-data/robots/solo_description/robots/solo12.urdf" << true;
+}
+
+} // namespace
+
+void TestSetup::roles_data()
+{
+    QTest::addColumn<QString>("path");
+    QTest::addColumn<bool>("shared");
+    QTest::addColumn<QString>("kind");
+    QTest::addColumn<QString>("leftFoot");
+    QTest::addColumn<QString>("rightFoot");
+    QTest::addColumn<QString>("leftHand");
+    QTest::addColumn<QString>("rightHand");
+    QTest::addColumn<QString>("head");
+    QTest::addColumn<QString>("trunk");
+    QTest::addColumn<QStringList>("feet");
+    QTest::addColumn<QStringList>("tools");
+    QTest::addColumn<QString>("anchor");
+
+    // bundled robots
+    QTest::newRow("kid") << "kid/kid.urdf" << false << "humanoid" << "l_sole" << "r_sole" << "l_hand" << "r_hand" << "head" << "torso"
+                         << QStringList{"l_sole", "r_sole"} << QStringList{"l_hand", "r_hand"} << "l_sole";
+    QTest::newRow("arm6") << "arm6/arm6.urdf" << false << "arm" << "" << "" << "" << "" << "" << "" << QStringList{} << QStringList{"tool0"}
+                          << "base_link";
+    QTest::newRow("arm7") << "arm7/arm7.urdf" << false << "arm" << "" << "" << "" << "" << "" << "" << QStringList{} << QStringList{"tool0"}
+                          << "base_link";
+    QTest::newRow("planar3") << "planar3/planar3.urdf" << false << "arm" << "" << "" << "" << "" << "" << "" << QStringList{}
+                             << QStringList{"finger"} << "base";
+    QTest::newRow("rhomboid") << "rhomboid/rhomboid.urdf" << false << "arm" << "" << "" << "" << "" << "" << "" << QStringList{}
+                              << QStringList{"finger"} << "base";
+    QTest::newRow("two_arms") << "two_arms/two_arms.urdf" << false << "arm" << "" << "" << "finger_left" << "finger_right" << "" << ""
+                              << QStringList{} << QStringList{"finger_left", "finger_right"} << "base";
+    // written by hand for these tests, in naming conventions the detection was not tuned to
+    QTest::newRow("biped (CamelCase)") << "tests:urdf/setup/biped.urdf" << false << "humanoid" << "LeftFoot" << "RightFoot" << "LeftHand"
+                                       << "RightHand" << "Head" << "Hips" << QStringList{"LeftFoot", "RightFoot"}
+                                       << QStringList{"LeftHand", "RightHand"} << "LeftFoot";
+    QTest::newRow("dog (FL_foot)") << "tests:urdf/setup/dog.urdf" << false << "quadruped" << "" << "" << "" << "" << "" << "trunk"
+                                   << QStringList{"FL_foot", "FR_foot", "RL_foot", "RR_foot"} << QStringList{} << "FL_foot";
+    QTest::newRow("crane (link_N)") << "tests:urdf/setup/crane.urdf" << false << "arm" << "" << "" << "" << "" << "" << "" << QStringList{}
+                                    << QStringList{"flange"} << "link_0";
+    // third-party robots
+    QTest::newRow("wolfgang") << "wolfgang/wolfgang_description/urdf/robot.urdf" << true << "humanoid" << "l_sole" << "r_sole" << "l_wrist"
+                              << "r_wrist" << "head" << "torso" << QStringList{"r_sole", "l_sole"} << QStringList{"r_wrist", "l_wrist"}
+                              << "l_sole";
+    QTest::newRow("icub") << "icub/example-robot-data/robots/icub_description/robots/icub.urdf" << true << "humanoid" << "l_sole" << "r_sole"
+                          << "l_hand" << "r_hand" << "head" << "root_link" << QStringList{"l_sole", "r_sole"} << QStringList{"l_hand", "r_hand"}
+                          << "l_sole";
+    QTest::newRow("icub_reduced") << "icub/example-robot-data/robots/icub_description/robots/icub_reduced.urdf" << true << "humanoid" << "l_sole"
+                                  << "r_sole" << "l_hand" << "r_hand" << "head" << "root_link" << QStringList{"l_sole", "r_sole"}
+                                  << QStringList{"l_hand", "r_hand"} << "l_sole";
+    QTest::newRow("ur5") << "ur5/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf" << true << "arm" << "" << "" << "" << "" << ""
+                         << "" << QStringList{} << QStringList{"tool0"} << "world";
+    QTest::newRow("ur5_gripper") << "ur5/example-robot-data/robots/ur_description/urdf/ur5_gripper.urdf" << true << "arm" << "" << "" << ""
+                                 << "" << "" << "" << QStringList{} << QStringList{"tool0"} << "world";
+    QTest::newRow("panda") << "panda/example-robot-data/robots/panda_description/urdf/panda.urdf" << true << "arm" << "" << "" << "" << ""
+                           << "" << "" << QStringList{} << QStringList{"panda_hand_tcp"} << "panda_link0";
+    QTest::newRow("solo12") << "solo12/example-robot-data/robots/solo_description/robots/solo12.urdf" << true << "quadruped" << "" << "" << ""
+                            << "" << "" << "base_link" << QStringList{"FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"} << QStringList{}
+                            << "FL_FOOT";
+}
+
+void TestSetup::roles()
+{
+    QFETCH(QString, path);
+    QFETCH(bool, shared);
+    if (shared)
+        MARIONETTE_REQUIRE_SHARED_ROBOTS();
+    const auto model = loadRobot({path, shared});
+    const RobotSetup setup = setupRobot(*model);
+    const RobotRoles& roles = setup.roles;
+    QTEST(QString::fromUtf8(toString(roles.kind).data()), "kind");
+    QTEST(roles.leftFoot >= 0 ? linkName(*model, roles.feet[roles.leftFoot].link) : QString(), "leftFoot");
+    QTEST(roles.rightFoot >= 0 ? linkName(*model, roles.feet[roles.rightFoot].link) : QString(), "rightFoot");
+    QTEST(linkName(*model, roles.leftHand), "leftHand");
+    QTEST(linkName(*model, roles.rightHand), "rightHand");
+    QTEST(linkName(*model, roles.head), "head");
+    QTEST(linkName(*model, roles.trunk), "trunk");
+    std::vector<int> feet;
+    for (const Foot& foot : roles.feet)
+        feet.push_back(foot.link);
+    QTEST(linkNames(*model, feet), "feet");
+    QTEST(linkNames(*model, roles.tools), "tools");
+    QTEST(linkName(*model, setup.anchor.link), "anchor");
+}
+
+void TestSetup::standsOnTheGround_data() { addLeggedRows(); }
+
+void TestSetup::standsOnTheGround()
+{
+    QFETCH(QString, path);
+    QFETCH(bool, shared);
+    if (shared)
+        MARIONETTE_REQUIRE_SHARED_ROBOTS();
+    const auto model = loadRobot({path, shared});
+    const RobotSetup setup = setupRobot(*model);
+    KinematicsData data(*model);
+    forwardKinematics(*model, data, setup.restPose);
+    placeInWorld(*model, data, setup.anchor);
+    // the lowest sole on the ground, every sole within 1 cm of it, the trunk above
+    double lowest = 1e9;
+    for (const Foot& foot : setup.roles.feet) {
+        const double z = (data.linkInWorld[foot.link] * foot.soleInLink).z();
+        lowest = std::min(lowest, z);
+        QVERIFY2(z < 0.01, qPrintable(QString("sole of %1 at z = %2 m").arg(linkName(*model, foot.link)).arg(z)));
+    }
+    QVERIFY(std::abs(lowest) < 1e-9);
+    QVERIFY(data.linkInWorld[setup.roles.trunk].translation().z() > 0.1);
+    // the support polygon holds every sole, the centre of mass target lies inside it
+    QVERIFY(!setup.supportPolygon.empty());
+    for (const Foot& foot : setup.roles.feet) {
+        const Eigen::Vector3d sole = data.linkInWorld[foot.link] * foot.soleInLink;
+        QVERIFY(insidePolygon(setup.supportPolygon, sole.head<2>(), 1e-9));
+    }
+}
+
+void TestSetup::draggingKeepsFeetAndBalance_data() { addLeggedRows(); }
+
+void TestSetup::draggingKeepsFeetAndBalance()
+{
+    QFETCH(QString, path);
+    QFETCH(bool, shared);
+    if (shared)
+        MARIONETTE_REQUIRE_SHARED_ROBOTS();
+    const auto model = loadRobot({path, shared});
+    const RobotSetup setup = setupRobot(*model);
+    const TaskStack& stack = setup.stack.stack;
+    std::vector<std::string> dragged;
+    for (const char* id : {"left_hand", "right_hand"})
+        if (stack.find(id))
+            dragged.push_back(id);
+    if (dragged.empty()) {
+        QVERIFY(stack.find("trunk")); // a robot without hands is dragged by its trunk
+        dragged.push_back("trunk");
+    }
+    KinematicsData before(*model);
+    forwardKinematics(*model, before, setup.restPose);
+    placeInWorld(*model, before, setup.anchor);
+    Solver solver(model);
+    for (const std::string& id : dragged) {
+        for (int axis = 0; axis < 3; ++axis) {
+            for (const double step : {0.05, -0.05}) {
+                TaskStack moved = stack;
+                Task* task = moved.find(id);
+                // 5 cm along a world axis, expressed in the task's base frame
+                const Eigen::Matrix3d baseInWorld = before.linkInWorld[task->base].linear();
+                task->targetPosition += baseInWorld.transpose() * (step * Eigen::Vector3d::Unit(axis));
+                const auto solved = solver.solve(moved, setup.restPose, setup.stack.options);
+                QVERIFY2(solved.ok(), solved.ok() ? "" : solved.error().message().c_str());
+                KinematicsData after(*model);
+                forwardKinematics(*model, after, solved->q);
+                placeInWorld(*model, after, setup.anchor);
+                const QString row = QString("%1 %2 %3 cm").arg(QString::fromStdString(id)).arg("xyz"[axis]).arg(step * 100);
+                for (const Foot& foot : setup.roles.feet) {
+                    const Eigen::Isometry3d was = before.linkInWorld[foot.link];
+                    const Eigen::Isometry3d is = after.linkInWorld[foot.link];
+                    const double moved_m = (is * foot.soleInLink - was * foot.soleInLink).norm();
+                    const double turned = Eigen::AngleAxisd(was.linear().transpose() * is.linear()).angle();
+                    QVERIFY2(moved_m < 1e-6, qPrintable(row + QString(": %1 moved %2 m").arg(linkName(*model, foot.link)).arg(moved_m)));
+                    if (foot.flat)
+                        QVERIFY2(turned < 1e-6, qPrintable(row + QString(": %1 turned %2 rad").arg(linkName(*model, foot.link)).arg(turned)));
+                }
+                const Eigen::Vector3d com = after.linkInWorld[0] * centerOfMass(*model, after, 0);
+                QVERIFY2(insidePolygon(setup.supportPolygon, com.head<2>(), 1e-6),
+                         qPrintable(row + QString(": centre of mass at %1 %2 m").arg(com.x()).arg(com.y())));
+                // and the hand did move toward its target
+                KinematicsData check(*model);
+                forwardKinematics(*model, check, solved->q);
+                const Eigen::Vector3d reached = relativeTransform(*model, check, task->base, task->link) * task->pointInLink;
+                const Eigen::Vector3d start = relativeTransform(*model, before, task->base, task->link) * task->pointInLink;
+                QVERIFY2((reached - start).dot(baseInWorld.transpose() * Eigen::Vector3d::Unit(axis)) * step > 0.0, qPrintable(row + ": did not move"));
+            }
+        }
+    }
+}
+
+void TestSetup::rolesRoundTripThroughAProject()
+{
+    const auto model = loadRobot({"kid/kid.urdf", false});
+    const RobotSetup setup = setupRobot(*model);
+    Project project;
+    applySetup(*model, setup, project);
+    QCOMPARE(project.anchorLink, std::string("l_sole"));
+    QCOMPARE(project.contacts.size(), std::size_t(2));
+    // through the project's JSON and back
+    const auto roles = projectRoles(*model, project);
+    QVERIFY2(roles.ok(), roles.ok() ? "" : roles.error().message().c_str());
+    QCOMPARE(rolesToJson(*model, roles.value()), rolesToJson(*model, setup.roles));
+    QVERIFY(roles->kind == RobotKind::Humanoid);
+    // a role naming a link the robot lacks is an error naming the place
+    nlohmann::json broken = project.extra["setup"];
+    broken["roles"]["head"] = "no_such_link";
+    const auto bad = rolesFromJson(*model, broken, "p.marionette", "setup");
+    QVERIFY(!bad.ok());
+    QCOMPARE(QString::fromStdString(bad.error().message()), QString("p.marionette: setup.roles.head: the robot has no link 'no_such_link'"));
+}
+
+void TestSetup::srdfRolesWin()
+{
+    const auto model = loadRobot({"tests:urdf/setup/biped.urdf", false});
+    const auto srdf = readSrdfFile(test::testDataPath("urdf/setup/biped.srdf"));
+    QVERIFY2(srdf.ok(), srdf.ok() ? "" : srdf.error().message().c_str());
+    QCOMPARE(srdf->groups.size(), std::size_t(3));
+    QCOMPARE(srdf->disabledCollisions.size(), std::size_t(2));
+    QCOMPARE(srdf->disabledCollisions[0].link1, std::string("Hips"));
+    QCOMPARE(srdf->disabledCollisions[0].reason, std::string("Adjacent"));
+    QVERIFY(checkSrdf(*model, srdf.value(), "biped.srdf").empty());
+    const RobotSetup setup = setupRobot(*model, &srdf.value());
+    // the SRDF's left arm ends at the forearm, not at the hand the names suggest
+    QCOMPARE(linkName(*model, setup.roles.leftHand), QString("LeftForeArm"));
+    QCOMPARE(linkName(*model, setup.roles.rightHand), QString("RightHand"));
+    QVERIFY(setup.stack.stack.find("left_hand"));
+    QCOMPARE(setup.stack.stack.find("left_hand")->link, model->findLink("LeftForeArm"));
+    QCOMPARE(setup.namedPoses.size(), std::size_t(1));
+    QCOMPARE(setup.namedPoses[0].name, std::string("arms_forward"));
+    // found beside the URDF by name
+    QCOMPARE(QString::fromStdString(findSrdfBeside(test::testDataPath("urdf/setup/biped.urdf"))).section('/', -1), QString("biped.srdf"));
+}
+
+void TestSetup::srdfErrorsNameThePlace()
+{
+    const auto bad = readSrdfString("<robot name=\"x\">\n<group name=\"arm\"><chain base_link=\"a\"/></group>\n</robot>", "x.srdf");
+    QVERIFY(!bad.ok());
+    QCOMPARE(QString::fromStdString(bad.error().message()), QString("x.srdf: <chain> at line 2: a chain needs base_link and tip_link"));
+    const auto model = loadRobot({"kid/kid.urdf", false});
+    const auto other = readSrdfString("<robot name=\"x\"><end_effector name=\"hand\" parent_link=\"gripper\"/></robot>", "x.srdf");
+    QVERIFY(other.ok());
+    const auto warnings = checkSrdf(*model, other.value(), "x.srdf");
+    QCOMPARE(warnings.size(), std::size_t(1));
+    QCOMPARE(QString::fromStdString(warnings[0].message()), QString("x.srdf: end_effector 'hand': the robot has no link 'gripper'"));
+}
+
+void TestSetup::xacroRunsTheUsersProgram()
+{
+    // a stand-in xacro on PATH: it substitutes $(arg name) and reports ROS_PACKAGE_PATH in a comment
+    const QByteArray oldPath = qgetenv("PATH");
+    qputenv("PATH", QByteArray(MARIONETTE_TEST_DATA_DIR "/xacro/bin:") + oldPath);
+    UrdfOptions options;
+    options.packagePaths = {"/some/packages"};
+    const auto loaded = loadUrdfFile(test::testDataPath("xacro/pendulum.urdf.xacro"), options);
+    const auto failing = loadUrdfFile(test::testDataPath("xacro/broken.urdf.xacro"));
+    qputenv("PATH", oldPath);
+    QVERIFY2(loaded.ok(), loaded.ok() ? "" : loaded.error().message().c_str());
+    QCOMPARE(loaded->model->name, std::string("pendulum_from_xacro"));
+    QCOMPARE(loaded->model->dofCount(), 1);
+    QVERIFY(!failing.ok());
+    QVERIFY2(QString::fromStdString(failing.error().message()).contains("failed: broken.urdf.xacro: undefined property 'length'"),
+             failing.error().message().c_str());
+}
+
+void TestSetup::xacroWithoutProgramSaysHowToConvert()
+{
+    QTemporaryDir empty;
+    const QByteArray oldPath = qgetenv("PATH");
+    const QByteArray oldAment = qgetenv("AMENT_PREFIX_PATH");
+    qputenv("PATH", empty.path().toUtf8());
+    qputenv("AMENT_PREFIX_PATH", empty.path().toUtf8());
+    const auto loaded = loadUrdfFile(test::testDataPath("xacro/pendulum.urdf.xacro"));
+    qputenv("PATH", oldPath);
+    qputenv("AMENT_PREFIX_PATH", oldAment);
+    QVERIFY(!loaded.ok());
+    const QString message = QString::fromStdString(loaded.error().message());
+    QVERIFY2(message.contains("no 'xacro' program was found on PATH or under AMENT_PREFIX_PATH"), qPrintable(message));
+    QVERIFY2(message.contains("xacro pendulum.urdf.xacro > pendulum.urdf"), qPrintable(message));
+}
+
+void TestSetup::polygonInside()
+{
+    const std::vector<Eigen::Vector2d> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    QVERIFY(insidePolygon(square, {0.5, 0.5}));
+    QVERIFY(!insidePolygon(square, {1.1, 0.5}));
+    QVERIFY(insidePolygon(square, {1.1, 0.5}, 0.2));
+    const std::vector<Eigen::Vector2d> segment{{0, -0.1}, {0, 0.1}};
+    QVERIFY(insidePolygon(segment, {0, 0.05}, 1e-9));
+    QVERIFY(!insidePolygon(segment, {0.01, 0.05}, 1e-3));
+}
+
+QTEST_GUILESS_MAIN(TestSetup)
+#include "test_setup.moc"
