@@ -8,6 +8,8 @@ add_executable(marionette-cli
   cli/bake.cpp
   cli/check.cpp
   cli/ik.cpp
+  cli/setup.cpp
+  cli/new.cpp
 )
 # the ik line parser, a library of its own so that the fuzz targets (tests/fuzz) link it too
 add_library(marionette_ik_query STATIC cli/ik_query.cpp)

@@ -20,5 +20,7 @@ int runRender(const Arguments& args); // in marionette-render only: it links the
 int runRenderProgram(const Arguments& args);
 // marionette-render beside this program or in the installation's libexec folder; empty when absent.
 std::string renderProgramPath();
+int runSetup(const Arguments& args);
+int runNew(const Arguments& args);
 
 } // namespace marionette::cli

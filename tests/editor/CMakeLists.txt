@@ -7,3 +7,4 @@ target_compile_definitions(test_timeline PRIVATE MARIONETTE_CLI="$<TARGET_FILE:m
 add_dependencies(test_timeline marionette-cli)
 # The editor over the bad-input table: each bad robot or project shows the error, the document stays.
 marionette_add_test(test_editor_bad_input SOURCES test_editor_bad_input.cpp LIBS marionette_editor)
+marionette_add_test(test_robot_setup SOURCES test_robot_setup.cpp dialogs.hpp LIBS marionette_editor)
