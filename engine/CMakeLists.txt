@@ -5,6 +5,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
+find_package(fcl 0.7 REQUIRED)   # self-collision distances (libfcl-dev)
+find_package(Qhull REQUIRED)     # convex hulls of collision meshes (libqhull-dev)
 
 add_library(marionette_engine STATIC
   src/model.cpp
@@ -23,11 +25,14 @@ add_library(marionette_engine STATIC
   src/feasibility.cpp
   src/trajectory_io.cpp
   src/export.cpp
+  src/collision.cpp
+  src/convex_hull.cpp
+  src/avoidance.cpp
 )
 target_include_directories(marionette_engine PUBLIC include)
 target_link_libraries(marionette_engine
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 PkgConfig::CONSOLE_BRIDGE)
+  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 PkgConfig::CONSOLE_BRIDGE fcl Qhull::qhull_r)
 set_target_properties(marionette_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 marionette_warnings(marionette_engine)
 

@@ -16,9 +16,27 @@ SolveFunction solverFunction(Solver& solver)
     return [&solver](const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options) { return solver.solve(stack, seed, options); };
 }
 
+namespace {
+
+constexpr double gridSnap = 1e-9; // s: an end this close to a tick of the frame grid is on it
+
+// The ticks of the 1/rate grid inside the playback, 0 included.
+int ticksOf(double playback, double rate)
+{
+    return static_cast<int>(std::floor(playback * rate + 1e-9)) + 1;
+}
+
+bool endOffGrid(double playback, double rate)
+{
+    return playback - (ticksOf(playback, rate) - 1) / rate > gridSnap;
+}
+
+} // namespace
+
 int frameCountOf(const Clip& clip, double rate)
 {
-    return static_cast<int>(std::floor(clip.playbackDuration() * rate + 1e-9)) + 1;
+    const double playback = clip.playbackDuration();
+    return ticksOf(playback, rate) + (endOffGrid(playback, rate) ? 1 : 0);
 }
 
 bool needsSolver(const Clip& clip)
@@ -73,6 +91,82 @@ bool inTaskSpace(const Clip& clip, const SegmentPosition& where)
            (hasPrevious && clip.keyframes[keyIndex(clip, k - 1)].space == InterpolationSpace::Task);
 }
 
+
+// Playback time → clip time, w(t), with ẇ (clip s per playback s) and ẅ. An end that must rest
+// eases in over a ramp of length h where ẇ rises as c·smoothstep from 0 to c, so that
+// q̇ = q'·ẇ and q̈ = q''·ẇ² + q'·ẅ vanish there; c > speed is chosen so that w(T) is the clip's
+// end: the middle plays a little faster than the clip's own pace.
+class TimeWarp {
+public:
+    struct Sample {
+        double clipTime = 0.0;     // s
+        double rate = 0.0;         // clip s per playback s
+        double acceleration = 0.0; // clip s per playback s²
+    };
+
+    TimeWarp(double clipDuration, double playback, bool restStart, bool restEnd)
+        : m_duration(clipDuration), m_playback(playback), m_restStart(restStart), m_restEnd(restEnd)
+    {
+        m_ramp = std::min(restRampSeconds, playback / 10.0);
+        const double lost = ((restStart ? 1 : 0) + (restEnd ? 1 : 0)) * m_ramp / 2; // ∫(1 − smoothstep) over the ramps
+        m_scale = clipDuration / (playback - lost);
+    }
+
+    Sample at(double t) const
+    {
+        const double h = m_ramp;
+        // R(t) = ∫₀ᵗ r, with r the rate profile in [0, 1]; smoothstep's integral is h(u³ − u⁴/2)
+        double r = 1.0, dr = 0.0, integral = m_restStart ? t - h / 2 : t;
+        if (m_restStart && t < h) {
+            const double u = t / h;
+            r = u * u * (3 - 2 * u);
+            dr = 6 * u * (1 - u) / h;
+            integral = h * (u * u * u - u * u * u * u / 2);
+        }
+        if (m_restEnd && t > m_playback - h) {
+            const double v = std::max(0.0, (m_playback - t) / h);
+            const double total = m_playback - ((m_restStart ? 1 : 0) + 1) * h / 2;
+            r = v * v * (3 - 2 * v);
+            dr = -6 * v * (1 - v) / h;
+            integral = total - h * (v * v * v - v * v * v * v / 2);
+        }
+        if (t >= m_playback)
+            return {m_duration, m_restEnd ? 0.0 : m_scale, 0.0};
+        return {std::clamp(m_scale * integral, 0.0, m_duration), m_scale * r, m_scale * dr};
+    }
+
+private:
+    double m_duration, m_playback;
+    bool m_restStart, m_restEnd;
+    double m_ramp = 0.0;
+    double m_scale = 1.0;
+};
+
+// Whether the clip's own interpolation is at rest (zero velocity and acceleration, exactly) at its
+// start (or, with `atEnd`, arriving at its end). Solved frames are never known to be.
+bool clipRestsAt(const Clip& clip, bool atEnd)
+{
+    const int n = static_cast<int>(clip.keyframes.size());
+    SegmentPosition where = locate(clip, atEnd ? clip.duration : 0.0);
+    if (!clip.loop && n >= 2 && atEnd && clip.keyframes.back().time >= clip.duration - 1e-9) {
+        // arriving at the last key: the end of the last segment, not the hold after it
+        where = SegmentPosition{n - 2, n - 1, 1.0, keyTime(clip, n - 1) - keyTime(clip, n - 2)};
+        if (where.length <= 0.0)
+            return true;
+    }
+    if (!clip.loop && n >= 2 && !atEnd && clip.keyframes.front().time <= 1e-9) {
+        // leaving the first key: the start of the first segment
+        where = SegmentPosition{0, 1, 0.0, keyTime(clip, 1) - keyTime(clip, 0)};
+        if (where.length <= 0.0)
+            return true;
+    }
+    if (inTaskSpace(clip, where))
+        return false;
+    Eigen::VectorXd q, qd, qdd;
+    interpolate(clip, where, [&](int k) -> const Eigen::VectorXd& { return clip.keyframes[k].q; }, q, &qd, &qdd);
+    return qd.isZero(0.0) && qdd.isZero(0.0);
+}
+
 } // namespace
 
 bool solvedAt(const Clip& clip, double time)
@@ -104,6 +198,10 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
 
     const int frames = frameCountOf(clip, rate);
     const int dofs = model.dofCount();
+    const double playback = clip.playbackDuration();
+    const bool keep = options.keepEndVelocities || project.exports.keepEndVelocities;
+    const bool restStart = clipRestsAt(clip, false), restEnd = clipRestsAt(clip, true);
+    const TimeWarp warp(clip.duration, playback, !keep && !restStart, !keep && !restEnd);
     const TaskStack& reference = project.stack.stack;
     const int taskCount = static_cast<int>(reference.tasks.size());
 
@@ -116,6 +214,10 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
     baked.urdfSha256 = project.robot.sha256;
     baked.anchorLink = anchor;
     baked.anchorInWorld = project.anchorInWorld;
+    if (endOffGrid(playback, rate))
+        baked.lastTime = playback;
+    baked.restsAtStart = !keep || restStart;
+    baked.restsAtEnd = !keep || restEnd;
     for (const int j : model.dofJoints)
         baked.jointNames.push_back(model.joints[j].name);
     for (const Task& task : reference.tasks)
@@ -137,7 +239,8 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
     Eigen::VectorXd q(dofs), qd(dofs), qdd(dofs), seed(dofs);
 
     for (int i = 0; i < frames; ++i) {
-        const double clipTime = std::min(clip.duration, baked.time(i) * clip.speed);
+        const TimeWarp::Sample timing = warp.at(baked.time(i));
+        const double clipTime = timing.clipTime;
         const SegmentPosition where = locate(clip, clipTime);
         applyKeyframes(clip, clipTime, reference, stack);
         if (inTaskSpace(clip, where)) {
@@ -156,8 +259,8 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
         } else {
             // joint values and their derivatives straight from the interpolation, in playback time
             sampleJointSpace(clip, clipTime, q, &qd, &qdd);
-            baked.velocities.col(i) = qd * clip.speed;
-            baked.accelerations.col(i) = qdd * (clip.speed * clip.speed);
+            baked.velocities.col(i) = qd * timing.rate;
+            baked.accelerations.col(i) = qdd * (timing.rate * timing.rate) + qd * timing.acceleration;
         }
         baked.positions.col(i) = q;
 
@@ -176,10 +279,18 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
             return Error{"", what, "baking was cancelled at " + formatTime(baked.time(i))};
     }
 
-    // solved frames: velocities and accelerations by central differences of the positions
-    const double dt = 1.0 / rate;
+    // solved frames: velocities and accelerations by central differences of the positions, on
+    // the frames' own times (the last interval may be shorter)
+    const bool wrap = baked.loop && !baked.restsAtStart && !baked.restsAtEnd; // the last frame repeats the first
+    auto timeOf = [&](int f) {
+        if (wrap && f < 0)
+            return baked.time(f + frames - 1) - baked.time(frames - 1);
+        if (wrap && f >= frames)
+            return baked.time(frames - 1) + baked.time(f - frames + 1);
+        return baked.time(f);
+    };
     auto column = [&](int f) -> Eigen::VectorXd {
-        if (baked.loop) // the last frame repeats the first
+        if (wrap)
             f = f < 0 ? f + frames - 1 : f >= frames ? f - frames + 1 : f;
         return baked.positions.col(std::clamp(f, 0, frames - 1));
     };
@@ -187,19 +298,31 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
         if (baked.spaces[i] != InterpolationSpace::Task || frames < 3)
             continue;
         int c = i;
-        if (!baked.loop)
+        if (!wrap)
             c = std::clamp(i, 1, frames - 2); // one-sided at the ends
         const Eigen::VectorXd previous = column(c - 1), current = column(c), next = column(c + 1);
-        if (!baked.loop && i != c)
-            baked.velocities.col(i) = i == 0 ? Eigen::VectorXd((current - previous) / dt) : Eigen::VectorXd((next - current) / dt);
+        const double h1 = timeOf(c) - timeOf(c - 1), h2 = timeOf(c + 1) - timeOf(c);
+        if (!wrap && i != c)
+            baked.velocities.col(i) = i == 0 ? Eigen::VectorXd((current - previous) / h1) : Eigen::VectorXd((next - current) / h2);
         else
-            baked.velocities.col(i) = (next - previous) / (2 * dt);
-        baked.accelerations.col(i) = (next - 2 * current + previous) / (dt * dt);
+            baked.velocities.col(i) = (h1 * h1 * (next - current) + h2 * h2 * (current - previous)) / (h1 * h2 * (h1 + h2));
+        baked.accelerations.col(i) = 2 * (h1 * (next - current) - h2 * (current - previous)) / (h1 * h2 * (h1 + h2));
+    }
+    // at a resting end ẇ = ẅ = 0: the velocity and acceleration are zero, exactly
+    if (baked.restsAtStart) {
+        baked.velocities.col(0).setZero();
+        baked.accelerations.col(0).setZero();
+    }
+    if (baked.restsAtEnd) {
+        baked.velocities.col(frames - 1).setZero();
+        baked.accelerations.col(frames - 1).setZero();
     }
     if (options.startTime > 0.0 || options.endTime < baked.duration()) {
         // the frames inside the range, by their index on the clip's frame grid
         const int first = std::max(0, static_cast<int>(std::ceil(options.startTime * rate - 1e-9)));
-        const int last = std::min(frames - 1, static_cast<int>(std::floor(std::min(options.endTime, 1e9) * rate + 1e-9)));
+        const int last = options.endTime >= baked.duration() - gridSnap
+                             ? frames - 1
+                             : std::min(frames - 1, static_cast<int>(std::floor(options.endTime * rate + 1e-9)));
         if (first > last)
             return Error{"", what, "no frame lies between " + formatTime(options.startTime) + " and " + formatTime(options.endTime) +
                                        " (the clip plays for " + formatTime(baked.duration()) + ")"};
@@ -218,6 +341,10 @@ BakedClip cropFrames(const BakedClip& baked, int first, int last)
     cropped.residuals = baked.residuals.middleCols(first, count);
     cropped.spaces.assign(baked.spaces.begin() + first, baked.spaces.begin() + last + 1);
     cropped.loop = baked.loop && first == 0 && last == baked.frameCount() - 1;
+    if (baked.time(last) != last / baked.rate) // the clip's end, off the grid
+        cropped.lastTime = baked.time(last) - baked.time(first);
+    cropped.restsAtStart = baked.restsAtStart && first == 0;
+    cropped.restsAtEnd = baked.restsAtEnd && last == baked.frameCount() - 1;
     return cropped;
 }
 

@@ -2,6 +2,7 @@
 
 #include "marionette/feasibility.hpp"
 
+#include "marionette/collision.hpp"
 #include "marionette/kinematics.hpp"
 
 #include <algorithm>
@@ -21,6 +22,7 @@ std::string_view toString(ViolationKind kind)
     case ViolationKind::Balance: return "balance";
     case ViolationKind::LoopClosure: return "loop_closure";
     case ViolationKind::TaskResidual: return "task_residual";
+    case ViolationKind::SelfCollision: return "self_collision";
     }
     return "unknown";
 }
@@ -109,7 +111,7 @@ public:
             return;
         }
         if (!m_open) {
-            m_current = Violation{m_kind, m_subject, f, f, m_baked.time(f), m_baked.time(f), f, value, limit, m_unit};
+            m_current = Violation{m_kind, m_subject, f, f, m_baked.time(f), m_baked.time(f), f, m_baked.time(f), value, limit, m_unit};
             m_worstExcess = excess;
             m_open = true;
         }
@@ -118,6 +120,7 @@ public:
         if (excess > m_worstExcess) {
             m_worstExcess = excess;
             m_current.worstFrame = f;
+            m_current.worstTime = m_baked.time(f);
             m_current.worstValue = value;
             m_current.limit = limit;
         }
@@ -157,13 +160,55 @@ std::string_view describe(ViolationKind kind)
     case ViolationKind::Balance: return "balance";
     case ViolationKind::LoopClosure: return "loop closure";
     case ViolationKind::TaskResidual: return "task residual";
+    case ViolationKind::SelfCollision: return "self-collision";
     }
     return "";
 }
 
+// Every checked link pair at every frame: intervals where a pair is in contact, and the closest
+// approach of the whole clip.
+void checkSelfCollision(const Project& project, const Model& model, const BakedClip& baked, const CollisionModel& collision, FeasibilityReport& report)
+{
+    report.collisionChecked = true;
+    report.smallestCollisionDistance = std::numeric_limits<double>::infinity();
+    const double within = std::max(project.collision.influence, project.collision.margin);
+    KinematicsData data(model);
+    CollisionData workspace(collision);
+    std::vector<PairDistance> distances;
+    std::vector<double> perPair(collision.pairs.size());
+    std::vector<std::vector<double>> byFrame(collision.pairs.size());
+    for (int f = 0; f < baked.frameCount(); ++f) {
+        forwardKinematics(model, data, baked.positions.col(f));
+        placeShapes(collision, data, workspace);
+        pairDistances(collision, workspace, within, distances);
+        std::fill(perPair.begin(), perPair.end(), std::numeric_limits<double>::infinity());
+        for (const PairDistance& d : distances) {
+            perPair[d.pair] = d.distance;
+            if (d.distance < report.smallestCollisionDistance) {
+                report.smallestCollisionDistance = d.distance;
+                const CollisionPair& pair = collision.pairs[d.pair];
+                report.closestPair = model.links[pair.first].name + " / " + model.links[pair.second].name;
+                report.closestTime = baked.time(f);
+            }
+        }
+        for (std::size_t p = 0; p < perPair.size(); ++p)
+            byFrame[p].push_back(perPair[p]);
+    }
+    for (std::size_t p = 0; p < collision.pairs.size(); ++p) {
+        const CollisionPair& pair = collision.pairs[p];
+        if (!checked(pair.state))
+            continue;
+        IntervalCollector contact(report.violations, baked, ViolationKind::SelfCollision, model.links[pair.first].name + " / " + model.links[pair.second].name, "m");
+        for (int f = 0; f < baked.frameCount(); ++f)
+            contact.frame(f, byFrame[p][f], 0.0, -byFrame[p][f]);
+    }
+    if (!std::isfinite(report.smallestCollisionDistance))
+        report.smallestCollisionDistance = within; // no pair came within the influence distance
+}
+
 } // namespace
 
-FeasibilityReport checkFeasibility(const Project& project, const Model& model, const BakedClip& baked)
+FeasibilityReport checkFeasibility(const Project& project, const Model& model, const BakedClip& baked, const CollisionModel* collision)
 {
     FeasibilityReport report;
     report.clipId = baked.clipId;
@@ -269,6 +314,8 @@ FeasibilityReport checkFeasibility(const Project& project, const Model& model, c
             residual.frame(f, r, tolerance, r - tolerance);
         }
     }
+    if (collision)
+        checkSelfCollision(project, model, baked, *collision, report);
     if (!report.balanceChecked)
         report.smallestSupportDistance = 0.0;
     std::stable_sort(report.violations.begin(), report.violations.end(), [](const Violation& a, const Violation& b) {
@@ -288,7 +335,7 @@ nlohmann::json reportToJson(const FeasibilityReport& report)
                               {"start_s", v.startTime},
                               {"end_s", v.endTime},
                               {"worst_frame", v.worstFrame},
-                              {"worst_time_s", v.worstFrame / report.rate},
+                              {"worst_time_s", v.worstTime},
                               {"worst", v.worstValue},
                               {"limit", v.limit},
                               {"unit", v.unit}});
@@ -302,6 +349,10 @@ nlohmann::json reportToJson(const FeasibilityReport& report)
             {"balance_checked", report.balanceChecked},
             {"support_distance_m", report.smallestSupportDistance},
             {"timing_factor", report.timingFactor},
+            {"collision_checked", report.collisionChecked},
+            {"collision_distance_m", report.smallestCollisionDistance},
+            {"closest_pair", report.closestPair},
+            {"closest_time_s", report.closestTime},
             {"violations", violations}};
 }
 
@@ -317,7 +368,7 @@ std::string reportToText(const FeasibilityReport& report)
     for (const Violation& v : report.violations) {
         text << "  " << describe(v.kind) << "  " << v.subject << "  " << formatNumber(v.startTime) << " s to " << formatNumber(v.endTime)
              << " s (frames " << v.firstFrame << " to " << v.lastFrame << "): worst " << formatNumber(v.worstValue) << " " << v.unit << " at "
-             << formatNumber(v.worstFrame / report.rate) << " s, limit " << formatNumber(v.limit) << " " << v.unit << "\n";
+             << formatNumber(v.worstTime) << " s, limit " << formatNumber(v.limit) << " " << v.unit << "\n";
     }
     text << "  worst task residual " << formatNumber(report.worstTaskResidual, 3);
     if (!report.worstTask.empty())
@@ -325,6 +376,13 @@ std::string reportToText(const FeasibilityReport& report)
     text << "\n";
     if (report.balanceChecked)
         text << "  centre of mass at least " << formatNumber(report.smallestSupportDistance, 3) << " m inside the support polygon\n";
+    if (report.collisionChecked) {
+        if (report.closestPair.empty())
+            text << "  no checked link pair comes within " << formatNumber(report.smallestCollisionDistance, 3) << " m\n";
+        else
+            text << "  closest link pair " << report.closestPair << ": " << formatNumber(report.smallestCollisionDistance, 3) << " m at "
+                 << formatNumber(report.closestTime) << " s\n";
+    }
     if (report.timingFactor > 1.0)
         text << "  timing: playing " << formatNumber(report.timingFactor, 5)
              << " times slower would meet every velocity and acceleration limit (--fix-timing)\n";

@@ -708,8 +708,21 @@ json projectToJson(const Model& model, const Project& project)
     }
 
     json exports = {{"rate_hz", project.exports.rate}};
+    if (project.exports.keepEndVelocities)
+        exports["keep_end_velocities"] = true;
     mergeUnknown(exports, project.exports.extra);
     doc["export"] = exports;
+    json collision = {{"margin_m", project.collision.margin}, {"influence_m", project.collision.influence}, {"avoid", project.collision.avoid}};
+    json choices = json::array();
+    for (const CollisionSettings::Choice& choice : project.collision.pairs)
+        choices.push_back({{"links", {choice.first, choice.second}}, {"enabled", choice.enabled}});
+    collision["pairs"] = choices;
+    if (!project.collision.srdf.empty())
+        collision["srdf"] = project.collision.srdf;
+    mergeUnknown(collision, project.collision.extra);
+    const CollisionSettings defaults;
+    if (collision != json{{"margin_m", defaults.margin}, {"influence_m", defaults.influence}, {"avoid", false}, {"pairs", json::array()}})
+        doc["collision"] = collision; // written once it says more than the defaults
     doc["editor"] = project.editor.is_object() ? project.editor : json::object();
     mergeUnknown(doc, project.extra);
     return doc;
@@ -843,12 +856,44 @@ Result<Project> projectFromJson(const json& doc, const Model& model, const std::
             const json& e = objectAt(doc["export"], "export");
             if (e.contains("rate_hz"))
                 project.exports.rate = positiveAt(e["rate_hz"], "export.rate_hz");
-            project.exports.extra = unknownMembers(e, {"rate_hz"});
+            if (e.contains("keep_end_velocities"))
+                project.exports.keepEndVelocities = booleanAt(e["keep_end_velocities"], "export.keep_end_velocities");
+            project.exports.extra = unknownMembers(e, {"rate_hz", "keep_end_velocities"});
+        }
+        if (doc.contains("collision")) {
+            const json& c = objectAt(doc["collision"], "collision");
+            if (c.contains("margin_m"))
+                project.collision.margin = positiveAt(c["margin_m"], "collision.margin_m");
+            if (c.contains("influence_m"))
+                project.collision.influence = positiveAt(c["influence_m"], "collision.influence_m");
+            if (project.collision.influence <= project.collision.margin)
+                fail("collision.influence_m", "the influence distance must be larger than the margin");
+            if (c.contains("avoid"))
+                project.collision.avoid = booleanAt(c["avoid"], "collision.avoid");
+            if (c.contains("srdf"))
+                project.collision.srdf = stringAt(c["srdf"], "collision.srdf");
+            if (c.contains("pairs")) {
+                const json& pairs = c["pairs"];
+                if (!pairs.is_array())
+                    fail("collision.pairs", "expected an array, found " + typeName(pairs));
+                for (std::size_t i = 0; i < pairs.size(); ++i) {
+                    const std::string where = "collision.pairs[" + std::to_string(i) + "]";
+                    const json& entry = objectAt(pairs[i], where);
+                    if (!entry.contains("links") || !entry["links"].is_array() || entry["links"].size() != 2)
+                        fail(where + ".links", "expected two link names");
+                    CollisionSettings::Choice choice;
+                    choice.first = stringAt(entry["links"][0], where + ".links[0]");
+                    choice.second = stringAt(entry["links"][1], where + ".links[1]");
+                    choice.enabled = entry.contains("enabled") ? booleanAt(entry["enabled"], where + ".enabled") : true;
+                    project.collision.pairs.push_back(choice);
+                }
+            }
+            project.collision.extra = unknownMembers(c, {"margin_m", "influence_m", "avoid", "pairs", "srdf"});
         }
         if (doc.contains("editor"))
             project.editor = objectAt(doc["editor"], "editor");
         project.extra = unknownMembers(doc, {"format", "format_version", "generator", "robot", "package_paths", "anchor", "stack", "contacts",
-                                             "feasibility", "clips", "export", "editor"});
+                                             "feasibility", "clips", "export", "collision", "editor"});
         return project;
     } catch (const ReadError& error) {
         return Error{file, error.where, error.reason};

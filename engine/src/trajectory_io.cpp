@@ -133,7 +133,7 @@ public:
             yaml += "    ";
             row("accelerations", baked.accelerations, f);
             yaml += "    effort: []\n";
-            const long long nanoseconds = std::llround(f * 1e9 / baked.rate);
+            const long long nanoseconds = std::llround(baked.time(f) * 1e9);
             yaml += "    time_from_start:\n      sec: " + std::to_string(nanoseconds / 1000000000) + "\n      nanosec: " +
                     std::to_string(nanoseconds % 1000000000) + "\n";
         }

@@ -355,6 +355,7 @@ void TestExport::csvRoundTrip()
     project.clips.push_back(clip.value());
     BakeOptions options;
     options.rate = 100.0;
+    options.keepEndVelocities = true; // the imported keys play as written, without easing the ends again
     auto rebaked = bakeClip(project, *model, project.clips.front(), {}, options);
     QVERIFY(rebaked);
     rebaked->clipName = baked.clipName;

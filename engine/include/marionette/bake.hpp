@@ -13,6 +13,7 @@
 #include "marionette/solver.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <functional>
 #include <limits>
 #include <string>
@@ -38,7 +39,16 @@ struct BakeOptions {
     // ones are timed from 0.
     double startTime = 0.0;
     double endTime = std::numeric_limits<double>::infinity();
+    // By default a trajectory starts and ends at rest (zero velocity and acceleration at the first
+    // and last frame) for a controller to accept it: the time parameterisation eases in and out
+    // (restRampSeconds). True keeps the clip's own velocities at its ends, as does the project's
+    // `export.keep_end_velocities`.
+    bool keepEndVelocities = false;
 };
+
+// Playback seconds over which a clip's timing eases from rest to its own pace (and back): a tenth
+// of the clip, at most this.
+inline constexpr double restRampSeconds = 0.5;
 
 struct BakedClip {
     std::string clipId;
@@ -52,6 +62,12 @@ struct BakedClip {
     int anchorLink = 0;
     Eigen::Isometry3d anchorInWorld = Eigen::Isometry3d::Identity();
 
+    // s, playback time of the last frame: the clip's end, which may fall between two ticks of the
+    // 1/rate grid; infinity leaves every frame on the grid
+    double lastTime = std::numeric_limits<double>::infinity();
+    bool restsAtStart = false; // the first frame has zero velocity and acceleration (the clip's own, or eased in)
+    bool restsAtEnd = false;   // and the last one
+
     Eigen::MatrixXd positions;     // dofCount × frames
     Eigen::MatrixXd velocities;    // dofCount × frames
     Eigen::MatrixXd accelerations; // dofCount × frames
@@ -61,7 +77,7 @@ struct BakedClip {
     int solverIterations = 0;      // summed over the solves
 
     int frameCount() const { return static_cast<int>(positions.cols()); }
-    double time(int frame) const { return frame / rate; } // s, playback time
+    double time(int frame) const { return std::min(frame / rate, lastTime); } // s, playback time
     double duration() const { return frameCount() > 0 ? time(frameCount() - 1) : 0.0; }
     // the largest residual of any active task that is not a posture task, and which task
     double worstResidual(const Project& project, std::string* taskId = nullptr) const;
@@ -76,7 +92,8 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
 // Frames `first` to `last` (inclusive) of a baked clip, timed from 0.
 BakedClip cropFrames(const BakedClip& baked, int first, int last);
 
-// Number of frames a clip bakes to at `rate`: every 1/rate s of playback, both ends included.
+// Number of frames a clip bakes to at `rate`: every 1/rate s of playback and the clip's end (the
+// last frame, also when it falls between two ticks).
 int frameCountOf(const Clip& clip, double rate);
 
 // Whether the frame at clip time `time` is solved (its segment, or a segment ending at the key it

@@ -24,9 +24,13 @@ struct ExportSummary {
     double seconds = 0.0;            // wall-clock time of baking and writing
 };
 
+struct CollisionModel;
+
 // Bakes `clip` with `options` (rate, range, progress, cancel) and saves the trajectory at `path`
 // atomically. Errors name the clip or the file and the reason; nothing is written on failure.
+// With a collision model the report includes self-collisions (written anyway: export warns, it
+// does not refuse), and the project's `collision.avoid` makes the bake avoid them.
 Result<ExportSummary> exportClip(const Project& project, const std::shared_ptr<const Model>& model, const Clip& clip, const std::string& path,
-                                 const BakeOptions& options = {});
+                                 const BakeOptions& options = {}, const std::shared_ptr<const CollisionModel>& collision = nullptr);
 
 } // namespace marionette

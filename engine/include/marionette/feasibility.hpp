@@ -24,6 +24,7 @@ enum class ViolationKind {
     Balance,           // subject: "center_of_mass"; value: signed distance to the support polygon's edge (m, positive inside), limit: the margin
     LoopClosure,       // subject: task id; residual, m or rad
     TaskResidual,      // subject: task id; residual, m or rad (mixed for poses)
+    SelfCollision,     // subject: "link_a / link_b"; value: the pair's smallest distance (m, negative: penetration depth), limit 0
 };
 
 std::string_view toString(ViolationKind kind);
@@ -36,6 +37,7 @@ struct Violation {
     double startTime = 0.0; // s, playback time of the first frame
     double endTime = 0.0;   // s, playback time of the last frame
     int worstFrame = 0;
+    double worstTime = 0.0;  // s, playback time of the worst frame
     double worstValue = 0.0; // the value furthest past the limit
     double limit = 0.0;
     std::string unit;     // "rad", "m", "rad/s", "m/s", "rad/s^2", "m/s^2", "m or rad"
@@ -55,14 +57,21 @@ struct FeasibilityReport {
     // Uniform time scale (≥ 1: the clip plays this many times slower) after which every velocity
     // and acceleration limit holds; 1 when they already do.
     double timingFactor = 1.0;
+    bool collisionChecked = false;
+    double smallestCollisionDistance = 0.0; // m, between any checked link pair over the clip (within the influence distance)
+    std::string closestPair;                // "link_a / link_b", empty when no pair came within it
+    double closestTime = 0.0;               // s, playback time of that approach
 
     bool feasible() const { return violations.empty(); }
     // whether scaling time would remove every violation (only velocity and acceleration ones)
     bool onlyTiming() const;
 };
 
-// Checks a clip baked from `project` for `model`.
-FeasibilityReport checkFeasibility(const Project& project, const Model& model, const BakedClip& baked);
+struct CollisionModel;
+
+// Checks a clip baked from `project` for `model`; with a collision model, also that no checked
+// link pair comes into contact (distance ≤ 0) at any frame.
+FeasibilityReport checkFeasibility(const Project& project, const Model& model, const BakedClip& baked, const CollisionModel* collision = nullptr);
 
 nlohmann::json reportToJson(const FeasibilityReport& report);
 std::string reportToText(const FeasibilityReport& report);

@@ -54,8 +54,24 @@ struct FeasibilitySettings {
     nlohmann::json extra = nlohmann::json::object();
 };
 
+// Self-collision: how close links may come, and which link pairs the user switched on or off
+// (on top of the automatic analysis, see collision.hpp).
+struct CollisionSettings {
+    double margin = 0.01;    // m: avoidance keeps every checked pair at least this far apart
+    double influence = 0.05; // m: avoidance acts on pairs closer than this
+    bool avoid = false;      // the solver keeps the margin (an inequality above the user's tasks)
+    struct Choice {
+        std::string first, second; // link names
+        bool enabled = true;
+    };
+    std::vector<Choice> pairs;
+    std::string srdf; // optional SRDF whose <disable_collisions> are honoured, relative to the file
+    nlohmann::json extra = nlohmann::json::object();
+};
+
 struct ExportSettings {
     double rate = 100.0; // Hz, bake and export sampling rate
+    bool keepEndVelocities = false; // false: trajectories start and end at rest (see BakeOptions)
     nlohmann::json extra = nlohmann::json::object();
 };
 
@@ -71,6 +87,7 @@ struct Project {
     FeasibilitySettings feasibility;
     std::vector<Clip> clips;
     ExportSettings exports;
+    CollisionSettings collision;
     nlohmann::json editor = nlohmann::json::object(); // camera, selection, dock layout: the editor's own
     nlohmann::json extra = nlohmann::json::object();  // top-level fields this version does not know
     nlohmann::json stackExtra = nlohmann::json::object(); // fields of "stack" the stack format does not know
