@@ -37,14 +37,14 @@ Json errorAnswer(const Json& id, long lineNumber, const std::string& reason)
 }
 
 // Solves one input line into one answer line; `solved` says whether the query succeeded.
-std::string answerLine(const std::string& line, long lineNumber, ChainIkSolver& solver, const ChainIkOptions& options,
-                       ChainIkResult& result, bool& solved)
+std::string solveLine(const std::string& line, long lineNumber, ChainIkSolver& solver, const ChainIkOptions& options,
+                      ChainIkResult& result, bool& solved)
 {
     solved = false;
     Json id = nullptr;
     const Parsed parsed = parseQuery(line, solver.chain(), id);
     if (const auto* reason = std::get_if<std::string>(&parsed))
-        return errorAnswer(id, lineNumber, *reason).dump();
+        return errorAnswer(id, lineNumber, escapeNonUtf8(*reason)).dump(-1, ' ', false, Json::error_handler_t::replace);
     const Query& query = std::get<Query>(parsed);
 
     solver.solve(query.target, query.seed, options, result);
@@ -61,7 +61,20 @@ std::string answerLine(const std::string& line, long lineNumber, ChainIkSolver& 
     answer["iterations"] = result.iterations;
     answer["time_us"] = result.timeUs;
     solved = result.success;
-    return answer.dump();
+    return answer.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+// solveLine, with anything it throws answered as that line's error: worker threads have no guard above them.
+std::string answerLine(const std::string& line, long lineNumber, ChainIkSolver& solver, const ChainIkOptions& options,
+                       ChainIkResult& result, bool& solved)
+{
+    try {
+        return solveLine(line, lineNumber, solver, options, result, solved);
+    } catch (const std::exception& exception) {
+        solved = false;
+        return errorAnswer(nullptr, lineNumber, escapeNonUtf8(std::string("unexpected error: ") + exception.what())).dump(-1, ' ', false,
+                                                                                                                         Json::error_handler_t::replace);
+    }
 }
 
 bool blank(const std::string& line)

@@ -122,7 +122,7 @@ void TestCliBadInput::refused_data()
                                      << QStringList{"line 1: id: expected a string or a whole number"} << noOutputs << qint64(0);
     QTest::newRow("ik: 1e999") << cliProgram << ik << QString() << QByteArray()
                                << (R"({"id": 3, "target": {"position": [1e999, 0, 0.4], )" + orientation + "}}\n") << 1
-                               << QStringList{"line 1: column 40 (target.position[0])", "1e999"} << noOutputs << qint64(0);
+                               << QStringList{"line 1: column 35 (target.position[0])", "1e999"} << noOutputs << qint64(0);
     QTest::newRow("ik: duplicate key") << cliProgram << ik << QString() << QByteArray()
                                        << (R"({"id": 4, "id": 5, "target": {"position": [0.3, 0, 0.4], )" + orientation + "}}\n") << 1
                                        << QStringList{"line 1: column 11 (id)", "appears twice"} << noOutputs << qint64(0);

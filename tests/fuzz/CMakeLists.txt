@@ -11,8 +11,12 @@ target_link_libraries(marionette-fuzz PRIVATE marionette_fuzz_targets)
 marionette_warnings(marionette-fuzz)
 
 # each target: its regression inputs (tests/data/fuzz/TARGET) and seeds, then a fixed number of mutations
+set(fuzz_runs_urdf 3000)
+set(fuzz_runs_project 600) # each run loads the project's URDF from disk
+set(fuzz_runs_stack 5000)
+set(fuzz_runs_ik_line 10000)
 foreach(target urdf project stack ik_line)
-  add_test(NAME fuzz_${target} COMMAND marionette-fuzz ${target} --runs 400 --seed 1 --crashes "${CMAKE_CURRENT_BINARY_DIR}/findings")
+  add_test(NAME fuzz_${target} COMMAND marionette-fuzz ${target} --runs ${fuzz_runs_${target}} --seed 1 --crashes "${CMAKE_CURRENT_BINARY_DIR}/findings")
   set_tests_properties(fuzz_${target} PROPERTIES TIMEOUT 300)
 endforeach()
 
