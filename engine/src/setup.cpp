@@ -375,8 +375,25 @@ Foot makeFoot(const Analysis& a, const End& end)
         }
     }
     const Eigen::Isometry3d& linkInRoot = a.data.linkInRoot[foot.link];
-    // the contact: the points within 5 mm of the lowest one (of the sole frame when there is one)
-    const double ground = soleFrame ? std::min(lowest, linkInRoot.translation().z()) : lowest;
+    if (soleFrame) {
+        // a sole frame's xy plane is the ground: the contact is what lies within 5 mm of it
+        const Eigen::Isometry3d rootInSole = linkInRoot.inverse();
+        std::vector<Eigen::Vector2d> contact;
+        double bottom = 0.0;
+        for (const auto& p : bodyPoints)
+            bottom = std::min(bottom, (rootInSole * p).z());
+        for (const auto& p : bodyPoints) {
+            const Eigen::Vector3d q = rootInSole * p;
+            if (q.z() <= bottom + 0.005)
+                contact.emplace_back(q.x(), q.y());
+        }
+        contact.emplace_back(0.0, 0.0);
+        for (const auto& p : convexHull(contact))
+            foot.contactInLink.emplace_back(p.x(), p.y(), 0.0);
+        return foot;
+    }
+    // the contact: the points within 5 mm of the lowest one
+    const double ground = lowest;
     std::vector<Eigen::Vector2d> contact;
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (const auto& p : bodyPoints) {
@@ -394,13 +411,9 @@ Foot makeFoot(const Analysis& a, const End& end)
     for (const auto& p : contact)
         for (const auto& q : contact)
             extent = std::max(extent, (p - q).norm());
-    foot.flat = soleFrame || extent >= 0.04; // a ball or a tip is a point foot
+    foot.flat = extent >= 0.04; // a ball or a tip is a point foot
     const Eigen::Isometry3d rootInLink = linkInRoot.inverse();
-    if (soleFrame) {
-        foot.soleInLink = Eigen::Vector3d::Zero();
-    } else {
-        foot.soleInLink = rootInLink * Eigen::Vector3d(mean.x(), mean.y(), ground);
-    }
+    foot.soleInLink = rootInLink * Eigen::Vector3d(mean.x(), mean.y(), ground);
     const double soleZ = (linkInRoot * foot.soleInLink).z();
     for (const auto& p : contact)
         foot.contactInLink.push_back(rootInLink * Eigen::Vector3d(p.x(), p.y(), soleZ));
@@ -421,6 +434,33 @@ int toolLink(const Analysis& a, const End& end)
 }
 
 std::string name(const Model& model, int link) { return link >= 0 ? model.links[link].name : std::string("(none)"); }
+
+// +1 when a link's name says left (l_, _l, left, Left, L before a capital), −1 right, 0 neither;
+// only names the mirror map pairs with another name count
+int sideByName(std::string_view text)
+{
+    const std::string n(text);
+    if (mirroredName(n) == n)
+        return 0;
+    const std::string lower = lowercase(n);
+    auto starts = [&](const char* prefix) { return lower.rfind(prefix, 0) == 0; };
+    auto ends = [&](const char* suffix) { return lower.size() >= 2 && lower.compare(lower.size() - 2, 2, suffix) == 0; };
+    if (lower.find("left") != std::string::npos || starts("l_") || ends("_l") || (n.size() > 1 && n[0] == 'L' && std::isupper(static_cast<unsigned char>(n[1]))))
+        return 1;
+    if (lower.find("right") != std::string::npos || starts("r_") || ends("_r") || (n.size() > 1 && n[0] == 'R' && std::isupper(static_cast<unsigned char>(n[1]))))
+        return -1;
+    return 0;
+}
+
+// Which of two links is on the left: by their names when those name opposite sides (robots whose
+// root frame does not face +x, as iCub's), else by the side of the body (+y is left).
+bool firstIsLeft(const Analysis& a, int first, int second, const Eigen::Vector3d& firstAt, const Eigen::Vector3d& secondAt)
+{
+    const int byName = sideByName(a.model.links[first].name) - sideByName(a.model.links[second].name);
+    if (byName != 0)
+        return byName > 0;
+    return firstAt.y() >= secondAt.y();
+}
 
 } // namespace
 
@@ -529,7 +569,7 @@ RobotRoles detectRoles(const Model& model)
             roles.feet.push_back(makeFoot(a, *leg));
         roles.notes.push_back(std::to_string(legs.size()) + " legs reach the ground below '" + name(model, trunk) + "'");
         if (roles.kind == RobotKind::Humanoid) {
-            const bool firstLeft = soleInRoot(a, roles.feet[0]).y() >= soleInRoot(a, roles.feet[1]).y();
+            const bool firstLeft = firstIsLeft(a, roles.feet[0].link, roles.feet[1].link, soleInRoot(a, roles.feet[0]), soleInRoot(a, roles.feet[1]));
             roles.leftFoot = firstLeft ? 0 : 1;
             roles.rightFoot = firstLeft ? 1 : 0;
             roles.anchorFoot = roles.leftFoot;
@@ -577,6 +617,7 @@ RobotRoles detectRoles(const Model& model)
     for (const End* end : tools)
         roles.tools.push_back(legged ? handLink(a, *end) : toolLink(a, *end));
     if (roles.tools.size() >= 2) {
+        // the outermost pair on either side of the body, or the pair the names call left and right
         int left = roles.tools.front(), right = roles.tools.front();
         for (const int tool : roles.tools) {
             if (a.origin(tool).y() > a.origin(left).y())
@@ -584,7 +625,17 @@ RobotRoles detectRoles(const Model& model)
             if (a.origin(tool).y() < a.origin(right).y())
                 right = tool;
         }
-        if (a.origin(left).y() - a.origin(right).y() > 0.01 && a.origin(left).y() > -1e-6 && a.origin(right).y() < 1e-6) {
+        bool paired = a.origin(left).y() - a.origin(right).y() > 0.01 && a.origin(left).y() > -1e-6 && a.origin(right).y() < 1e-6;
+        for (const int tool : roles.tools)
+            for (const int other : roles.tools)
+                if (tool != other && sideByName(model.links[tool].name) == 1 && mirroredName(model.links[tool].name) == model.links[other].name) {
+                    left = tool;
+                    right = other;
+                    paired = true;
+                }
+        if (paired && !firstIsLeft(a, left, right, a.origin(left), a.origin(right)))
+            std::swap(left, right);
+        if (paired) {
             roles.leftHand = left;
             roles.rightHand = right;
             const bool named = mirroredName(model.links[left].name) == model.links[right].name;
@@ -617,6 +668,23 @@ RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::
             ground = Analysis(model).zmin; // the wheels' lowest points
     }
     setup.anchor.linkInWorld = Eigen::Translation3d(0.0, 0.0, -ground) * data.linkInRoot[setup.anchor.link];
+    if (legged && roles.feet[std::clamp(roles.anchorFoot, 0, int(roles.feet.size()) - 1)].flat) {
+        // the anchor sole flat on the ground, its heading kept (a robot whose zero pose leans
+        // stands on its feet), then the lowest sole at z = 0
+        const Eigen::Matrix3d R = data.linkInRoot[setup.anchor.link].linear();
+        const double heading = std::atan2(R(1, 0), R(0, 0));
+        const Foot& anchorFoot = roles.feet[std::clamp(roles.anchorFoot, 0, int(roles.feet.size()) - 1)];
+        Eigen::Isometry3d level = Eigen::Isometry3d::Identity();
+        level.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        const Eigen::Vector3d soleAt = data.linkInRoot[setup.anchor.link] * anchorFoot.soleInLink;
+        level.translation() = Eigen::Vector3d(soleAt.x(), soleAt.y(), 0.0) - level.linear() * anchorFoot.soleInLink;
+        const Eigen::Isometry3d rootInLevel = level * data.linkInRoot[setup.anchor.link].inverse();
+        double lowest = std::numeric_limits<double>::infinity();
+        for (const Foot& foot : roles.feet)
+            lowest = std::min(lowest, (rootInLevel * data.linkInRoot[foot.link] * foot.soleInLink).z());
+        level.translation().z() -= lowest;
+        setup.anchor.linkInWorld = level;
+    }
     const int base = setup.anchor.link;
     const Eigen::Isometry3d worldInBase = setup.anchor.linkInWorld.inverse();
     const Eigen::Isometry3d rootInWorld = setup.anchor.linkInWorld * data.linkInRoot[base].inverse();

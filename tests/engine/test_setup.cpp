@@ -129,8 +129,9 @@ void TestSetup::roles_data()
     QTest::newRow("icub") << "icub/example-robot-data/robots/icub_description/robots/icub.urdf" << true << "humanoid" << "l_sole" << "r_sole"
                           << "l_hand" << "r_hand" << "head" << "root_link" << QStringList{"l_sole", "r_sole"} << QStringList{"l_hand", "r_hand"}
                           << "l_sole";
+    // the reduced model fixes the neck: the head is part of the chest, no head to drag
     QTest::newRow("icub_reduced") << "icub/example-robot-data/robots/icub_description/robots/icub_reduced.urdf" << true << "humanoid" << "l_sole"
-                                  << "r_sole" << "l_hand" << "r_hand" << "head" << "root_link" << QStringList{"l_sole", "r_sole"}
+                                  << "r_sole" << "l_hand" << "r_hand" << "" << "root_link" << QStringList{"l_sole", "r_sole"}
                                   << QStringList{"l_hand", "r_hand"} << "l_sole";
     QTest::newRow("ur5") << "ur5/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf" << true << "arm" << "" << "" << "" << "" << ""
                          << "" << QStringList{} << QStringList{"tool0"} << "world";
@@ -246,6 +247,8 @@ void TestSetup::draggingKeepsFeetAndBalance()
                 const Eigen::Vector3d com = after.linkInWorld[0] * centerOfMass(*model, after, 0);
                 QVERIFY2(insidePolygon(setup.supportPolygon, com.head<2>(), 1e-6),
                          qPrintable(row + QString(": centre of mass at %1 %2 m").arg(com.x()).arg(com.y())));
+                if (id == "trunk")
+                    continue; // the trunk of a quadruped has one free direction once its feet and balance are held
                 // and the hand did move toward its target
                 KinematicsData check(*model);
                 forwardKinematics(*model, check, solved->q);
