@@ -23,6 +23,7 @@ add_library(marionette_engine STATIC
   src/feasibility.cpp
   src/trajectory_io.cpp
   src/export.cpp
+  src/evaluate.cpp
 )
 target_include_directories(marionette_engine PUBLIC include)
 target_link_libraries(marionette_engine

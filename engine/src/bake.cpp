@@ -127,37 +127,28 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
     baked.spaces.assign(frames, InterpolationSpace::Joint);
 
     // the workspace of the whole bake, set up once
-    TaskStack stack = reference;
-    SolverOptions solverOptions = project.stack.options;
-    solverOptions.timeBudgetMs = std::numeric_limits<double>::infinity(); // a clock would make bakes differ
+    ClipEvaluation frame;
+    frame.stack = reference;
     KinematicsData data(model);
     std::vector<Eigen::VectorXd> errors(taskCount);
     for (int t = 0; t < taskCount; ++t)
         errors[t].resize(reference.tasks[t].dimension(model));
-    Eigen::VectorXd q(dofs), qd(dofs), qdd(dofs), seed(dofs);
 
     for (int i = 0; i < frames; ++i) {
+        // the frame as the editor shows it: one evaluator, one seeding rule, no clock
         const double clipTime = std::min(clip.duration, baked.time(i) * clip.speed);
-        const SegmentPosition where = locate(clip, clipTime);
-        applyKeyframes(clip, clipTime, reference, stack);
-        if (inTaskSpace(clip, where)) {
-            // re-solve the whole body, warm-started from the previous frame
-            if (i == 0)
-                sampleJointSpace(clip, clipTime, seed);
-            else
-                seed = baked.positions.col(i - 1);
-            auto solved = solve(stack, seed, solverOptions);
-            if (!solved)
-                return Error{"", what + " at " + formatTime(baked.time(i)), "the solver failed: " + solved.error().message()};
-            q = solved->q;
+        if (auto error = evaluateClip(project, model, clip, clipTime, solve, frame))
+            return Error{"", what + " at " + formatTime(baked.time(i)), error->reason};
+        const Eigen::VectorXd& q = frame.q;
+        const TaskStack& stack = frame.stack;
+        if (frame.solved) {
             ++baked.solves;
-            baked.solverIterations += solved->iterations;
+            baked.solverIterations += frame.solve->iterations;
             baked.spaces[i] = InterpolationSpace::Task;
         } else {
-            // joint values and their derivatives straight from the interpolation, in playback time
-            sampleJointSpace(clip, clipTime, q, &qd, &qdd);
-            baked.velocities.col(i) = qd * clip.speed;
-            baked.accelerations.col(i) = qdd * (clip.speed * clip.speed);
+            // joint-space derivatives straight from the interpolation, in playback time
+            baked.velocities.col(i) = frame.qd * clip.speed;
+            baked.accelerations.col(i) = frame.qdd * (clip.speed * clip.speed);
         }
         baked.positions.col(i) = q;
 

@@ -1,5 +1,6 @@
 // One drag update in the editor on the sample humanoid: the whole-body solve of the moved
-// target plus a redraw at 960×540. Target: ≤ 50 ms.
+// target plus a redraw at 960×540. Target: ≤ 50 ms. The counter snapshots_per_update counts full
+// copies of the document state per update (the drag session takes one at its start, none after).
 //
 // The software path (OSMesa) always runs. The hardware path (the viewport's QOpenGLWidget) needs
 // a display with OpenGL, e.g.
@@ -20,6 +21,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <memory>
 
@@ -28,7 +30,7 @@ using namespace marionette::editor;
 
 namespace {
 
-// The sample project with its right hand grabbed, as at the press of a drag.
+// The sample project with its right hand grabbed, as at the press of a drag (a drag session).
 struct Grabbed {
     std::unique_ptr<Document> document;
     std::string task;
@@ -43,7 +45,7 @@ struct Grabbed {
             return false;
         }
         document = std::move(opened.value());
-        task = document->grabLink(document->model().findLink("r_hand"), Eigen::Vector3d::Zero(), 7);
+        task = document->beginDrag(document->model().findLink("r_hand"), Eigen::Vector3d::Zero());
         start = document->stack().find(task)->targetPosition;
         return true;
     }
@@ -52,7 +54,7 @@ struct Grabbed {
     {
         const double phase = 0.002 * (step % 20 < 10 ? step % 10 : 10 - step % 10);
         ++step;
-        document->moveTarget(task, start + Eigen::Vector3d(0.0, phase, phase), 7);
+        document->dragTo(start + Eigen::Vector3d(0.0, phase, phase));
     }
 };
 
@@ -65,6 +67,7 @@ void dragUpdate(benchmark::State& state, bool redraw)
     viewport.resize(960, 540);
     viewport.setDocument(grabbed.document.get());
     viewport.waitForMeshes();
+    const long long snapshots = Document::snapshotCount();
     for (auto _ : state) {
         grabbed.move();
         if (redraw) {
@@ -74,6 +77,7 @@ void dragUpdate(benchmark::State& state, bool redraw)
     }
     const auto& solve = grabbed.document->lastSolve();
     state.counters["solve_ms"] = solve ? solve->timeMs : 0.0;
+    state.counters["snapshots_per_update"] = double(Document::snapshotCount() - snapshots) / double(std::max<std::int64_t>(1, state.iterations()));
 }
 
 // The viewport shown on screen with its QOpenGLWidget ready, or null with the reason given.

@@ -5,3 +5,6 @@ marionette_add_test(test_editor SOURCES test_editor.cpp LIBS marionette_editor)
 marionette_add_test(test_timeline SOURCES test_timeline.cpp dialogs.hpp LIBS marionette_editor)
 target_compile_definitions(test_timeline PRIVATE MARIONETTE_CLI="$<TARGET_FILE:marionette-cli>" MARIONETTE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_timeline marionette-cli)
+# The document core: authored vs evaluated, preview = bake, the pose tool, samples, window locks.
+marionette_add_test(test_document SOURCES test_document.cpp dialogs.hpp LIBS marionette_editor)
+target_compile_definitions(test_document PRIVATE MARIONETTE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

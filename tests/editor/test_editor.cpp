@@ -372,9 +372,9 @@ void TestEditor::rotateDragTurnsTheTool()
     QTest::keyPress(&viewport, Qt::Key_R);
     drag(&viewport, pixel->toPoint(), pixel->toPoint() + QPoint(60, 0));
     QTest::keyRelease(&viewport, Qt::Key_R);
-    const Task* task = document.stack().find(document.selectedTask());
-    QVERIFY(task);
-    QVERIFY(task->kind == TaskKind::Pose);
+    // the link had no task: the drag's own ended with it, and the pose stays
+    for (const Task& task : document.stack().tasks)
+        QVERIFY2(task.link < 0 || (task.link != flange && task.link != tool), task.id.c_str());
     const Eigen::Vector3d towardViewer = (camera.eye() - camera.target).normalized();
     const Eigen::AngleAxisd turn(document.linkInWorld(tool).linear() * before.transpose());
     const double about = (turn.angle() * turn.axis()).dot(towardViewer);
@@ -398,6 +398,22 @@ Eigen::Isometry3d targetInWorld(Document& document, const Task& task)
     target.translation() = base * task.targetPosition;
     target.linear() = base.linear() * task.targetOrientation.toRotationMatrix();
     return target;
+}
+
+// A task holding `link` where it is now, seen from the anchor (what the gizmo then moves).
+void holdLink(Document& document, const char* link, TaskKind kind)
+{
+    Task task;
+    task.id = link;
+    task.name = link;
+    task.kind = kind;
+    task.level = 3;
+    task.base = document.anchorLink();
+    task.link = document.model().findLink(link);
+    const Eigen::Isometry3d placement = relativeTransform(document.model(), document.kinematics(), task.base, task.link);
+    task.targetPosition = placement.translation();
+    task.targetOrientation = Eigen::Quaterniond(placement.linear());
+    document.addTask(task);
 }
 
 // kid with the right elbow bent, seen from the front with its right hand selected in the middle
@@ -437,10 +453,11 @@ void TestEditor::gizmoArrowMovesTheTargetAlongItsAxis()
     Document& document = w.document();
     Viewport& viewport = w.viewport();
     poseKidHand(w);
+    holdLink(document, "r_hand", TaskKind::Position); // a drag without a task leaves none behind: give it one
     const int hand = document.model().findLink("r_hand");
     const auto center = viewport.gizmoCenter();
     QVERIFY(center);
-    QVERIFY((*center - document.linkInWorld(hand).translation()).norm() < 1e-12); // no task yet: the link origin
+    QVERIFY((*center - document.linkInWorld(hand).translation()).norm() < 1e-12); // the task's point: the link origin
     QCOMPARE(viewport.gizmoMode(), Viewport::GizmoMode::Translate);
     QVERIFY(!viewport.handlePosition(Viewport::GizmoHandle::RingZ)); // rings belong to the other mode
     QVERIFY(!viewport.handlePosition(Viewport::GizmoHandle::AxisX)); // x points at the camera
@@ -494,6 +511,7 @@ void TestEditor::gizmoRingTurnsTheTargetAboutItsAxis()
     camera.target = document.linkInWorld(tool).translation();
     camera.distance = 0.8;
     viewport.setCamera(camera);
+    holdLink(document, "tool0", TaskKind::Pose); // the rings turn its target
     document.selectLink(tool);
 
     // E: rings; the x ring faces the camera (front view looks along −x)

@@ -475,6 +475,8 @@ void TestTimeline::recoveryFileIsRestoredByTheNextWindow()
         QVERIFY(first->window.saveAs(project));
         saved = readAll(project);
         Document& document = first->document();
+        // keyed (auto-key), so that the change is the project's and not an unkeyed one
+        first->window.findChild<QCheckBox*>(QStringLiteral("autoKey"))->setChecked(true);
         const Task* hand = document.stack().find("r_hand");
         const Eigen::Vector3d moved = hand->targetPosition + Eigen::Vector3d(0.0, -0.03, 0.02);
         document.moveTarget("r_hand", moved);

@@ -14,9 +14,18 @@ add_library(marionette_editor STATIC
   include/marionette/editor/curves.hpp
   include/marionette/editor/exportdialog.hpp
   include/marionette/editor/autosave.hpp
+  include/marionette/editor/samples.hpp
+  include/marionette/editor/onionskin.hpp
   src/document.cpp
+  src/documentedits.cpp
+  src/documentclips.cpp
+  src/documentinternal.hpp
   src/viewport.cpp
-  src/panels.cpp
+  src/taskpanel.cpp
+  src/jointpanel.cpp
+  src/robottree.cpp
+  src/propertiespanel.cpp
+  src/solverpanel.cpp
   src/mainwindow.cpp
   src/support.cpp
   src/analysis.cpp
@@ -24,6 +33,8 @@ add_library(marionette_editor STATIC
   src/curves.cpp
   src/exportdialog.cpp
   src/autosave.cpp
+  src/samples.cpp
+  src/onionskin.cpp
 )
 target_include_directories(marionette_editor PUBLIC include)
 target_link_libraries(marionette_editor

@@ -1,11 +1,13 @@
 #pragma once
-// Baking: a clip sampled at a fixed rate into a joint trajectory. Task-space segments re-solve the
-// whole body at every sample, warm-started from the previous one; joint-space segments take the
-// interpolated joint values. Deterministic: the same project bakes to the same numbers.
+// Baking: a clip sampled at a fixed rate into a joint trajectory, every frame made by evaluateClip
+// (evaluate.hpp): task-space segments re-solve the whole body at every sample, seeded by the
+// joint-space interpolation at that time; joint-space segments take the interpolated joint values.
+// Deterministic: the same project bakes to the same numbers, and each frame equals the editor's.
 //
 // Times are playback times (clip time / speed) in seconds; positions rad or m, velocities rad/s or
 // m/s, accelerations rad/s² or m/s², one row per degree of freedom, one column per frame.
 
+#include "marionette/evaluate.hpp"
 #include "marionette/model.hpp"
 #include "marionette/motion.hpp"
 #include "marionette/project.hpp"
@@ -19,10 +21,6 @@
 #include <vector>
 
 namespace marionette {
-
-// Solves one stack from a seed; bakeClip calls it for every task-space sample. Usually
-// Solver::solve (see solverFunction); tests may pass another.
-using SolveFunction = std::function<Result<SolveResult>(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options)>;
 
 // Wraps a Solver (which must outlive the function).
 SolveFunction solverFunction(Solver& solver);

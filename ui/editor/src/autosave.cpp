@@ -2,11 +2,13 @@
 
 #include "marionette/editor/document.hpp"
 
+#include <QCoreApplication>
 #include <QCryptographicHash>
 #include <QDateTime>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <QLockFile>
 #include <QSettings>
 #include <QStandardPaths>
 
@@ -20,8 +22,37 @@ namespace {
 const QString ListKey = QStringLiteral("recovery/files");
 }
 
+namespace {
+
+// The editor state of a recovery file ("editor.recovery"), or null.
+nlohmann::json recoveryInfo(const QString& recoveryFile)
+{
+    std::ifstream in(recoveryFile.toStdString());
+    const nlohmann::json json = nlohmann::json::parse(in, nullptr, false);
+    if (json.is_discarded() || !json.is_object())
+        return nullptr;
+    const auto editor = json.find("editor");
+    if (editor == json.end() || !editor->is_object())
+        return nullptr;
+    const auto recovery = editor->find("recovery");
+    if (recovery == editor->end() || !recovery->is_object())
+        return nullptr;
+    return *recovery;
+}
+
+} // namespace
+
 AutoSave::AutoSave(QObject* parent) : QObject(parent)
 {
+    // this window's lock: while it is held, its recovery files are live work, not a crash's
+    static int windows = 0;
+    QDir().mkpath(recoveryFolder());
+    m_lockPath = recoveryFolder() + QStringLiteral("/window-%1-%2.lock").arg(QCoreApplication::applicationPid()).arg(++windows);
+    m_lock = std::make_unique<QLockFile>(m_lockPath);
+    m_lock->setStaleLockTime(0); // only a dead process's lock is stale, however old
+    if (!m_lock->tryLock(0))
+        m_lockPath.clear(); // without a lock the files still recover; they only look crashed
+
     m_intervalSeconds = QSettings().value(QStringLiteral("autosave/interval_s"), 60).toInt();
     m_timer.setInterval(std::max(1, m_intervalSeconds) * 1000);
     connect(&m_timer, &QTimer::timeout, this, [this] { writeNow(); });
@@ -33,7 +64,7 @@ AutoSave::AutoSave(QObject* parent) : QObject(parent)
     });
 }
 
-AutoSave::~AutoSave() = default;
+AutoSave::~AutoSave() = default; // unlocks
 
 void AutoSave::setDocument(Document* document)
 {
@@ -111,7 +142,8 @@ std::optional<Error> AutoSave::writeNow()
     QDir().mkpath(QFileInfo(path).absolutePath()); // the application data folder may not exist yet
     const nlohmann::json info = {{"recovery",
                                   {{"of", m_document->filePath().toStdString()},
-                                   {"written", QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString()}}}};
+                                   {"written", QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString()},
+                                   {"lock", m_lockPath.toStdString()}}}};
     if (auto error = m_document->saveCopy(path, info)) {
         emit failed(QString::fromStdString(error->message()));
         return error;
@@ -163,22 +195,35 @@ QStringList AutoSave::pendingRecoveries()
     for (const QFileInfo& info : folder.entryInfoList({QStringLiteral("*.marionette")}, QDir::Files, QDir::Time))
         if (!pending.contains(info.absoluteFilePath()))
             pending << info.absoluteFilePath();
+    // a window still open holds its lock: its files are its live work, not a crash's
+    pending.removeIf([](const QString& file) { return ownerIsAlive(file); });
     return pending;
 }
 
 QString AutoSave::originalOf(const QString& recoveryFile)
 {
-    std::ifstream in(recoveryFile.toStdString());
-    const nlohmann::json json = nlohmann::json::parse(in, nullptr, false);
-    if (json.is_discarded() || !json.is_object())
+    const nlohmann::json recovery = recoveryInfo(recoveryFile);
+    if (!recovery.is_object() || !recovery.contains("of") || !recovery["of"].is_string())
         return {};
-    const auto editor = json.find("editor");
-    if (editor == json.end() || !editor->is_object())
-        return {};
-    const auto recovery = editor->find("recovery");
-    if (recovery == editor->end() || !recovery->is_object() || !recovery->contains("of") || !(*recovery)["of"].is_string())
-        return {};
-    return QString::fromStdString((*recovery)["of"].get<std::string>());
+    return QString::fromStdString(recovery["of"].get<std::string>());
+}
+
+bool AutoSave::ownerIsAlive(const QString& recoveryFile)
+{
+    const nlohmann::json recovery = recoveryInfo(recoveryFile);
+    if (!recovery.is_object() || !recovery.contains("lock") || !recovery["lock"].is_string())
+        return false; // written before windows held locks: treat as left behind
+    const QString lockPath = QString::fromStdString(recovery["lock"].get<std::string>());
+    if (lockPath.isEmpty() || !QFileInfo::exists(lockPath))
+        return false;
+    // a lock we can take is a dead window's (QLockFile removes a dead process's stale lock)
+    QLockFile probe(lockPath);
+    probe.setStaleLockTime(0);
+    if (probe.tryLock(0)) {
+        probe.unlock();
+        return false;
+    }
+    return probe.error() == QLockFile::LockFailedError;
 }
 
 } // namespace marionette::editor

@@ -1,6 +1,7 @@
 #include "marionette/editor/exportdialog.hpp"
 
 #include "marionette/editor/document.hpp"
+#include "marionette/editor/samples.hpp"
 
 #include <marionette/trajectory_io.hpp>
 
@@ -101,7 +102,7 @@ ExportDialog::ExportDialog(Document& document, QWidget* parent)
     file->addWidget(m_path, 1);
     file->addWidget(browse);
     form->addRow(tr("File:"), file);
-    const QString folder = document.filePath().isEmpty() ? QString() : QFileInfo(document.filePath()).absolutePath();
+    const QString folder = writableFolderFor(document.filePath()); // never the install or the source tree
     const QString stem = m_clip->currentText().isEmpty() ? QStringLiteral("trajectory") : m_clip->currentText();
     m_path->setText(folder.isEmpty() ? stem + QStringLiteral(".csv") : folder + QLatin1Char('/') + stem + QStringLiteral(".csv"));
     connect(browse, &QPushButton::clicked, this, [this] {

@@ -4,7 +4,9 @@
 #include "marionette/editor/autosave.hpp"
 #include "marionette/editor/curves.hpp"
 #include "marionette/editor/document.hpp"
+#include "marionette/editor/samples.hpp"
 #include "marionette/editor/exportdialog.hpp"
+#include "marionette/editor/onionskin.hpp"
 #include "marionette/editor/panels.hpp"
 #include "marionette/editor/timeline.hpp"
 #include "marionette/editor/viewport.hpp"
@@ -338,8 +340,14 @@ bool MainWindow::openFile(const QString& path)
     m_autoSave->discard(); // the document it replaces was saved or its changes discarded
     if (document->robotChanges().changed)
         statusBar()->showMessage(tr("The robot changed since the project was saved: %1").arg(QString::fromStdString(document->robotChanges().summary())), 15000);
+    // a sample is a template: it opens as an untitled copy, never to be written over
+    const bool sample = isInSampleFolder(path);
+    if (sample)
+        document->becomeUntitledCopy();
     setDocument(std::move(document));
     addRecent(QFileInfo(path).absoluteFilePath());
+    if (sample)
+        statusBar()->showMessage(tr("%1 is a sample: it opened as an untitled copy, Save asks where to keep it").arg(QFileInfo(path).fileName()), 10000);
     return true;
 }
 
@@ -374,7 +382,7 @@ void MainWindow::setDocument(std::unique_ptr<Document> document)
         connect(current, &Document::timeChanged, this, &MainWindow::updateOnionSkin);
         connect(current, &Document::clipsChanged, this, &MainWindow::updateOnionSkin);
         connect(current, &Document::selectionChanged, this, &MainWindow::updateOnionSkin);
-        m_mirror = detectMirrorMap(current->model());
+        connect(current, &Document::message, this, [this](const QString& text) { statusBar()->showMessage(text, 8000); });
         QUndoStack* undo = current->undoStack();
         connect(undo, &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
         connect(undo, &QUndoStack::canUndoChanged, m_undoAction, &QAction::setEnabled);
@@ -409,7 +417,9 @@ bool MainWindow::saveAs(const QString& path)
         return false;
     QString target = path;
     if (target.isEmpty())
-        target = QFileDialog::getSaveFileName(this, tr("Save project"), m_document->filePath(), tr("Marionette projects (*.marionette)"));
+        target = QFileDialog::getSaveFileName(this, tr("Save project"),
+                                              m_document->filePath().isEmpty() ? writableFolderFor(QString()) : m_document->filePath(),
+                                              tr("Marionette projects (*.marionette)"));
     if (target.isEmpty())
         return false;
     if (!target.endsWith(QLatin1String(".marionette")))
@@ -473,7 +483,7 @@ void MainWindow::updateRecentMenu()
 void MainWindow::mirrorPose()
 {
     if (m_document)
-        m_document->setPose(marionette::mirrorPose(m_document->model(), m_mirror, m_document->configuration()), tr("Mirror pose"));
+        m_document->setPose(marionette::mirrorPose(m_document->model(), m_document->mirrorMap(), m_document->configuration()), tr("Mirror pose"));
 }
 
 void MainWindow::copyPose()
@@ -537,7 +547,7 @@ void MainWindow::editMirrorMapping()
     auto* layout = new QVBoxLayout(&dialog);
     layout->addWidget(new QLabel(tr("Pairs of joints that mirror each other (left ↔ right). Edit a name to change a pair."), &dialog));
     auto* table = new QTableWidget(&dialog);
-    const auto pairs = mirrorPairs(model, m_mirror);
+    const auto pairs = mirrorPairs(model, m_document->mirrorMap());
     table->setColumnCount(2);
     table->setHorizontalHeaderLabels({tr("Joint"), tr("Mirrors")});
     table->setRowCount(int(pairs.size()) + 4);
@@ -561,7 +571,7 @@ void MainWindow::editMirrorMapping()
         if (a && b && !a->text().isEmpty() && !b->text().isEmpty())
             edited.emplace_back(a->text().toStdString(), b->text().toStdString());
     }
-    m_mirror = mirrorMapFromPairs(model, edited);
+    m_document->setMirrorMap(mirrorMapFromPairs(model, edited));
 }
 
 // ---- window events --------------------------------------------------------------------------
@@ -620,6 +630,10 @@ void MainWindow::createAnimationMenu()
     action(tr("&Key the Pose"), QKeySequence(Qt::Key_K), [this] {
         if (m_document && m_document->currentClip())
             m_document->addKey(m_timelinePanel->view()->snap(m_document->currentTime()));
+    });
+    action(tr("&Discard Unkeyed Change"), QKeySequence(Qt::ALT | Qt::Key_K), [this] {
+        if (m_document)
+            m_document->discardUnkeyedChange();
     });
     QAction* autoKey = menu->addAction(tr("&Auto-key"));
     autoKey->setCheckable(true);
@@ -705,72 +719,15 @@ void MainWindow::updateOnionSkin()
             m_viewport->setPaths({});
         return;
     }
-    const Model& model = m_document->model();
+    // the background bake's frames when they are the current clip's
     const auto latest = m_analysis->latest();
-    const bool baked = latest && latest->clipId == clip->id && latest->error.empty() && latest->baked.frameCount() > 0;
-    // the pose at a clip time: the background bake's frame when there is one, else the joint-space interpolation
-    const auto poseAt = [&](double time) -> Eigen::VectorXd {
-        time = std::clamp(time, 0.0, clip->duration);
-        if (baked) {
-            const BakedClip& b = latest->baked;
-            return b.positions.col(std::clamp(int(std::lround(time / b.speed * b.rate)), 0, b.frameCount() - 1));
-        }
-        Eigen::VectorXd q;
-        sampleJointSpace(*clip, time, q);
-        return q;
-    };
-    std::vector<Ghost> ghosts;
-    const double now = m_document->currentTime();
-    const Eigen::Vector4f before(0.45f, 0.65f, 1.0f, 0.3f), after(0.5f, 1.0f, 0.55f, 0.3f);
-    if (m_onionSkin == OnionSkin::Keys) {
-        const Keyframe* previous = nullptr;
-        const Keyframe* next = nullptr;
-        for (const Keyframe& key : clip->keyframes) {
-            if (key.time < now - 1e-9)
-                previous = &key;
-            else if (key.time > now + 1e-9 && !next)
-                next = &key;
-        }
-        if (previous)
-            ghosts.push_back({poseAt(previous->time), before});
-        if (next)
-            ghosts.push_back({poseAt(next->time), after});
-    } else if (m_onionSkin == OnionSkin::Frames) {
-        const double step = 1.0 / clip->frameRate;
-        for (int k = 1; k <= m_onionFrames; ++k) {
-            const float fade = 0.35f * float(m_onionFrames - k + 1) / float(m_onionFrames);
-            if (now - k * step >= -1e-9)
-                ghosts.push_back({poseAt(now - k * step), Eigen::Vector4f(before.x(), before.y(), before.z(), fade)});
-            if (now + k * step <= clip->duration + 1e-9)
-                ghosts.push_back({poseAt(now + k * step), Eigen::Vector4f(after.x(), after.y(), after.z(), fade)});
-        }
-    }
-    for (Ghost& ghost : ghosts)
-        if (ghost.q.size() != model.dofCount())
-            ghost.q = m_document->configuration();
-    m_viewport->setGhosts(std::move(ghosts));
-
+    const bool current = latest && latest->clipId == clip->id && latest->error.empty() && latest->baked.frameCount() > 0;
+    const BakedClip* baked = current ? &latest->baked : nullptr;
+    const OnionSkinMode mode = m_onionSkin == OnionSkin::Keys ? OnionSkinMode::Keys : m_onionSkin == OnionSkin::Frames ? OnionSkinMode::Frames : OnionSkinMode::Off;
+    m_viewport->setGhosts(onionSkinGhosts(*m_document, *clip, baked, mode, m_onionFrames));
     std::vector<Path> paths;
-    const int link = m_document->selectedLink();
-    if (m_showPaths && link >= 0) {
-        // the effector's point: where its position task acts, else the link's origin
-        Eigen::Vector3d point = Eigen::Vector3d::Zero();
-        for (const Task& task : m_document->stack().tasks)
-            if (task.link == link && (task.kind == TaskKind::Position || task.kind == TaskKind::Pose))
-                point = task.pointInLink;
-        KinematicsData data(model);
-        Path path;
-        const int samples = std::clamp(int(clip->duration * clip->frameRate), 2, 400);
-        for (int i = 0; i <= samples; ++i) {
-            const Eigen::VectorXd q = poseAt(clip->duration * i / samples);
-            if (q.size() != model.dofCount())
-                continue;
-            forwardKinematics(model, data, q);
-            placeInWorld(model, data, m_document->anchor());
-            path.points.push_back(data.linkInWorld[link] * point);
-        }
-        paths.push_back(std::move(path));
-    }
+    if (m_showPaths && m_document->selectedLink() >= 0)
+        paths.push_back(effectorPath(*m_document, *clip, baked, m_document->selectedLink()));
     m_viewport->setPaths(std::move(paths));
 }
 

@@ -247,6 +247,7 @@ void TimelineView::setDocument(Document* document)
         connect(m_document, &Document::clipsChanged, this, qOverload<>(&QWidget::update));
         connect(m_document, &Document::timeChanged, this, qOverload<>(&QWidget::update));
         connect(m_document, &Document::keySelectionChanged, this, qOverload<>(&QWidget::update));
+        connect(m_document, &Document::unkeyedChanged, this, qOverload<>(&QWidget::update));
     }
     update();
 }
@@ -441,6 +442,17 @@ void TimelineView::paintEvent(QPaintEvent*)
     painter.fillRect(QRectF(x - 18, 0, 36, 13), QColor(255, 80, 60));
     painter.setPen(Qt::white);
     painter.drawText(QRectF(x - 18, 0, 36, 13), Qt::AlignCenter, label);
+    if (m_document->hasUnkeyedChange()) {
+        // an unkeyed change: a hollow orange key at the current time, until keyed or gone
+        const double r = MarkerRadius + 2.0, y = track;
+        const QPointF at(x, y);
+        const QPointF diamond[] = {at + QPointF(0, -r), at + QPointF(r, 0), at + QPointF(0, r), at + QPointF(-r, 0)};
+        painter.setBrush(Qt::NoBrush);
+        painter.setPen(QPen(QColor(255, 160, 40), 2.0, Qt::DashLine));
+        painter.drawPolygon(diamond, 4);
+        painter.setPen(QColor(255, 160, 40));
+        painter.drawText(QRectF(x + r + 3, y - 8, 140, 16), Qt::AlignLeft | Qt::AlignVCenter, tr("unkeyed (K keys it)"));
+    }
 }
 
 void TimelineView::mousePressEvent(QMouseEvent* event)

@@ -672,10 +672,8 @@ void Viewport::startGizmoDrag(GizmoHandle handle, const QPointF& position)
 {
     Document& document = *m_document;
     const Eigen::Vector3d center = *gizmoCenter();
-    m_dragId = ++m_dragCounter + 1000 * int(reinterpret_cast<std::uintptr_t>(this) & 0xff);
-    m_dragUndoIndex = document.undoStack()->index();
-    // the link's drag task, or a new one at the link origin (where the gizmo then sits)
-    m_dragTask = document.grabLink(document.selectedLink(), Eigen::Vector3d::Zero(), m_dragId);
+    // the link's task, or a temporary one at the link origin (where the gizmo then sits)
+    m_dragTask = document.beginDrag(document.selectedLink(), Eigen::Vector3d::Zero());
     const Task* task = document.stack().find(m_dragTask);
     if (!task) {
         m_dragTask.clear();
@@ -746,7 +744,7 @@ void Viewport::dragGizmo(const QPointF& position)
             angle = std::atan2(axis.dot(from.cross(to)), from.dot(to));
         }
         const Eigen::Quaterniond turned = Eigen::AngleAxisd(angle, axis) * m_dragStartOrientation;
-        m_document->rotateTarget(m_dragTask, Eigen::Quaterniond(base.linear().transpose() * turned.toRotationMatrix()), m_dragId);
+        m_document->dragOrientation(Eigen::Quaterniond(base.linear().transpose() * turned.toRotationMatrix()));
         return;
     }
     Eigen::Vector3d delta = Eigen::Vector3d::Zero();
@@ -763,7 +761,7 @@ void Viewport::dragGizmo(const QPointF& position)
         delta[index] = 0.0; // exactly in the plane
     }
     const Eigen::Vector3d targetInBase = base.inverse(Eigen::Isometry) * (m_dragStartTarget + delta);
-    m_document->moveTarget(m_dragTask, targetInBase, m_dragId);
+    m_document->dragTo(targetInBase);
 }
 
 std::optional<QPointF> Viewport::project(const Eigen::Vector3d& pointInWorld) const
@@ -913,9 +911,8 @@ void Viewport::mousePressEvent(QMouseEvent* event)
             Document& document = *m_document;
             document.selectLink(hit->link);
             const Eigen::Vector3d pointInLink = document.linkInWorld(hit->link).inverse(Eigen::Isometry) * hit->pointInWorld;
-            m_dragId = ++m_dragCounter + 1000 * int(reinterpret_cast<std::uintptr_t>(this) & 0xff);
-            m_dragUndoIndex = document.undoStack()->index();
-            m_dragTask = document.grabLink(hit->link, pointInLink, m_dragId);
+            // a drag session: one undo entry when it ends, none for a click
+            m_dragTask = document.beginDrag(hit->link, pointInLink);
             const Task* task = document.stack().find(m_dragTask);
             m_dragPlanePoint = hit->pointInWorld;
             m_dragStartTarget = task ? document.linkInWorld(task->base) * task->targetPosition : hit->pointInWorld;
@@ -990,12 +987,12 @@ void Viewport::mouseMoveEvent(QMouseEvent* event)
                 turnAxis = (m_camera.eye() - m_camera.target).normalized();
             const Eigen::Quaterniond turned = Eigen::AngleAxisd(angle, turnAxis) * m_dragStartOrientation;
             const Eigen::Isometry3d& base = m_document->linkInWorld(task->base);
-            m_document->rotateTarget(m_dragTask, Eigen::Quaterniond(base.linear().transpose() * turned.toRotationMatrix()), m_dragId);
+            m_document->dragOrientation(Eigen::Quaterniond(base.linear().transpose() * turned.toRotationMatrix()));
             break;
         }
         const Eigen::Vector3d targetInWorld = m_dragStartTarget + delta;
         const Eigen::Vector3d targetInBase = m_document->linkInWorld(task->base).inverse(Eigen::Isometry) * targetInWorld;
-        m_document->moveTarget(m_dragTask, targetInBase, m_dragId);
+        m_document->dragTo(targetInBase);
         break;
     }
     case ToolState::Orbiting: {
@@ -1021,6 +1018,8 @@ void Viewport::mouseMoveEvent(QMouseEvent* event)
 
 void Viewport::mouseReleaseEvent(QMouseEvent* event)
 {
+    if (m_state == ToolState::Dragging && m_document)
+        m_document->commitDrag();
     m_state = ToolState::Idle;
     m_rotating = false;
     m_dragTask.clear();
@@ -1031,16 +1030,8 @@ void Viewport::mouseReleaseEvent(QMouseEvent* event)
 
 void Viewport::abortDrag()
 {
-    if (m_state == ToolState::Dragging && m_document) {
-        // the drag is one merged undo entry: drop it, leaving no redo behind
-        QUndoStack* stack = m_document->undoStack();
-        while (stack->index() > m_dragUndoIndex && stack->index() > 0) {
-            stack->undo();
-            // QUndoStack drops an obsolete command instead of redoing it
-            const_cast<QUndoCommand*>(stack->command(stack->index()))->setObsolete(true);
-            stack->redo();
-        }
-    }
+    if (m_state == ToolState::Dragging && m_document)
+        m_document->cancelDrag(); // the session restores everything; it pushed nothing
     m_state = ToolState::Idle;
     m_dragTask.clear();
     m_dragHandle = GizmoHandle::None;

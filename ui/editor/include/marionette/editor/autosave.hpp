@@ -3,15 +3,19 @@
 // burst of edits, the open document is written to a recovery file with the same atomic save as
 // a project: beside the project as `.NAME.marionette.recovery`, or in the application data
 // folder for an untitled project. The user's project itself is written only by an explicit save.
-// A clean exit, a save or closing the document removes its recovery file; the files still
-// listed at the next start are what a crash left behind.
+// A clean exit, a save or closing the document removes its recovery file. Each window holds a
+// lock file (QLockFile) while it lives, named in its recovery files: a file whose window still
+// holds its lock is live work of another window; the others are what a crash left behind.
 
 #include <QObject>
 #include <QString>
 #include <QStringList>
 #include <QTimer>
 
+#include <memory>
 #include <optional>
+
+class QLockFile;
 
 namespace marionette {
 struct Error;
@@ -41,9 +45,12 @@ public:
     // Removes the current document's recovery file.
     void discard();
 
-    // Recovery files an earlier run left behind (most recent first), and the project each one
-    // belongs to (empty for an untitled project).
+    // Recovery files a crashed window left behind (most recent first; a live window's are not
+    // among them), and the project each one belongs to (empty for an untitled project).
     static QStringList pendingRecoveries();
+    // Whether the window that wrote a recovery file still runs (holds its lock).
+    static bool ownerIsAlive(const QString& recoveryFile);
+    QString lockPath() const { return m_lockPath; }
     static QString originalOf(const QString& recoveryFile);
     static QString recoveryFolder();
     static void forget(const QString& recoveryFile); // deletes it and its listing
@@ -63,6 +70,8 @@ private:
     int m_burstEdits = 20;
     int m_editsSinceWrite = 0;
     QString m_written; // the recovery file written for the current document
+    QString m_lockPath;
+    std::unique_ptr<QLockFile> m_lock;
 };
 
 } // namespace marionette::editor

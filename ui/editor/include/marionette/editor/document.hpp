@@ -1,13 +1,25 @@
 #pragma once
-// The editor's document: one motion project bound to its robot, the current configuration, the
-// selection and the undo stack that owns every change (STYLE.md point 7). Widgets render it and
-// never keep a second copy of its state; they change it only through the edit functions below,
-// each of which pushes one QUndoCommand.
+// The editor's document: one motion project bound to its robot, the selection and the undo stack
+// that owns every change (STYLE.md point 7). Widgets render it and never keep a second copy of its
+// state; they change it only through the edit functions below, each of which pushes one
+// QUndoCommand.
+//
+// Authored and evaluated stay apart. The authored project (robot, tasks with their rest targets,
+// clips, keys, settings) is what is saved. The evaluation (the configuration, the stack in force
+// now, the last solve, the time) is derived from it by evaluateClip and is never written back.
+// Where an edit of the pose goes (editScope()):
+//   - no clip, or a clip without keys: the rest pose (the authored tasks' targets);
+//   - auto-key on, or one key selected: that key;
+//   - otherwise an *unkeyed change*: it lives in the evaluation only, is shown as such, and stays
+//     until the time changes, the user keys it (addKey, K) or discards it.
+// So saving never changes what a clip bakes to unless a key or the rest pose was edited.
 //
 // Frames: the anchor link is fixed in the world at anchorInWorld; tasks created here are seen
 // from the anchor link, so their targets (in the base link frame) are fixed in the world.
 
+#include <marionette/evaluate.hpp>
 #include <marionette/kinematics.hpp>
+#include <marionette/posing.hpp>
 #include <marionette/project.hpp>
 #include <marionette/solver.hpp>
 
@@ -24,14 +36,22 @@
 namespace marionette::editor {
 
 // Everything an undoable edit may change, as one value: restoring it restores the targets, the
-// configuration and the stack exactly.
+// configuration and the stack exactly. Structural edits keep such snapshots; a drag takes one at
+// its start, none per update (Document::snapshotCount counts them).
 struct DocumentState {
-    StackDocument stack;
-    std::vector<Clip> clips;
-    Eigen::VectorXd q; // rad or m per degree of freedom
-    std::string anchorLink;
+    StackDocument stack;     // authored: the tasks with their rest targets, the solver options
+    std::vector<Clip> clips; // authored
+    std::string anchorLink;  // authored
     Eigen::Isometry3d anchorInWorld = Eigen::Isometry3d::Identity();
+    MirrorMap mirror;        // authored: joint ↔ joint for mirroring poses
+    Eigen::VectorXd q;       // evaluated: the configuration shown (rad or m per degree of freedom)
+    TaskStack shown;         // evaluated: the tasks with the targets in force now
+    bool unkeyed = false;    // q and shown hold an edit that is on no key
+    std::optional<SolveResult> lastSolve; // evaluated: the solve that gave q, when one did
 };
+
+// Where an edit of the pose or of a target goes (see the top of this file).
+enum class EditScope { RestPose, Key, Unkeyed };
 
 enum class PinMode { Position, Orientation, Pose };
 
@@ -47,7 +67,11 @@ public:
     const Model& model() const { return *m_model; }
     std::shared_ptr<const Model> modelPointer() const { return m_model; }
     const Project& project() const { return m_project; }
-    const TaskStack& stack() const { return m_project.stack.stack; }
+    // The stack in force now: the authored tasks with the targets the clip gives at the current
+    // time, plus an unkeyed change or the temporary task of a drag.
+    const TaskStack& stack() const { return m_shown; }
+    // The tasks with their authored rest targets.
+    const TaskStack& authoredStack() const { return m_project.stack.stack; }
     const SolverOptions& solverOptions() const { return m_project.stack.options; }
     const Eigen::VectorXd& configuration() const { return m_q; }
     int anchorLink() const { return m_anchor.link; }
@@ -70,6 +94,10 @@ public:
     // Writes the document to `path` as a project, atomically, without making it the document's
     // file or marking it saved (recovery files); `editorExtra` joins the project's editor state.
     std::optional<Error> saveCopy(const QString& path, const nlohmann::json& editorExtra = nlohmann::json::object()) const;
+    // A template (a sample): the document forgets its file and becomes an untitled copy named
+    // after it, so that saving asks where.
+    void becomeUntitledCopy();
+    QString templateName() const { return m_templateName; } // the sample's file name, or empty
     // After opening a recovery file: the document belongs to `originalPath` (empty: untitled)
     // and holds changes that are not saved there.
     void adoptRecovered(const QString& originalPath);
@@ -82,15 +110,42 @@ public:
 
     // ---- edits: each pushes one undo command ----
 
-    // Moves a task's position target (the base link's frame, m) and re-solves. Calls with the
-    // same non-zero `dragId` merge into one undo entry (one drag = one entry).
-    void moveTarget(const std::string& taskId, const Eigen::Vector3d& targetInBase, int dragId = 0);
+    // Moves a task's position target (the base link's frame, m) and re-solves: one undo entry.
+    void moveTarget(const std::string& taskId, const Eigen::Vector3d& targetInBase);
     // Turns a task's orientation target (base link frame); a position task becomes a pose task
-    // so that it keeps the orientation from now on. Merges like moveTarget.
-    void rotateTarget(const std::string& taskId, const Eigen::Quaterniond& orientationInBase, int dragId = 0);
-    // The position task dragging `link` by the point `pointInLink` uses: an existing one on that
-    // link and point, or a new one added (level 3, seen from the anchor) inside drag `dragId`.
-    std::string grabLink(int link, const Eigen::Vector3d& pointInLink, int dragId);
+    // (said in the undo text and by message()).
+    void rotateTarget(const std::string& taskId, const Eigen::Quaterniond& orientationInBase);
+
+    // ---- the drag session: one drag of the mouse = one undo entry ----
+    // begin: the task that moves `link` by `pointInLink` (link frame, m): one on the link or on a
+    // frame fixed to it, else a temporary position task that ends with the drag. Returns its id,
+    // empty when the link cannot be dragged. Nothing is pushed yet.
+    std::string beginDrag(int link, const Eigen::Vector3d& pointInLink);
+    // update: the dragged task's target moves (base frame, m) or turns (base frame) and the body
+    // follows. No undo entry and no copy of the project per update.
+    void dragTo(const Eigen::Vector3d& targetInBase);
+    void dragOrientation(const Eigen::Quaterniond& orientationInBase);
+    // commit: one undo entry for the whole drag, where editScope() says; nothing when nothing
+    // moved (a click). The temporary task is gone afterwards, the pose stays.
+    void commitDrag();
+    // cancel (Esc): everything as before the drag, no undo entry.
+    void cancelDrag();
+    bool isDragging() const { return m_drag != nullptr; }
+    std::string dragTask() const;
+    // How many full snapshots of the document state were taken so far (for tests and benchmarks:
+    // a drag update takes none).
+    static long long snapshotCount();
+
+    EditScope editScope() const;
+    // An unkeyed change is shown (see the top of this file); discarding it re-evaluates the clip.
+    bool hasUnkeyedChange() const { return m_unkeyed; }
+    void discardUnkeyedChange();
+    // The tasks whose shown target differs from what the clip's keys give now (the unkeyed ones).
+    std::vector<std::string> unkeyedTasks() const;
+
+    // The mirror map (authored, saved with the project's editor state, undoable).
+    const MirrorMap& mirrorMap() const { return m_mirror; }
+    void setMirrorMap(const MirrorMap& map);
     void addTask(Task task);
     void removeTask(const std::string& taskId);
     // Moves a task to another level and position among the tasks (priority order).
@@ -124,10 +179,15 @@ public:
     const Clip* findClip(const std::string& id) const { return m_project.findClip(id); }
     void setCurrentClip(const std::string& id);
     double currentTime() const { return m_time; } // s, clip time of the current clip
-    // Moves the current time and shows the clip there: the interpolated targets, and the pose
-    // interpolated (joint-space segments) or solved for them (task-space segments). Not an edit:
-    // no undo entry, and the project's clips do not change.
+    // Moves the current time and shows the clip there (evaluateClip): the interpolated targets,
+    // and the pose interpolated (joint-space segments) or solved for them (task-space segments).
+    // Not an edit: no undo entry, and the authored project does not change; an unkeyed change is
+    // dropped. The solve has the GUI's frame budget: a frame it cuts short is unfinished
+    // (evaluationFinished() false) until finishEvaluation() runs, which the event loop does when
+    // idle. A finished frame equals the baked one.
     void setCurrentTime(double time);
+    bool evaluationFinished() const { return m_eval.finished; }
+    void finishEvaluation();
     // With auto-key on, an edit of the pose keys it at the current time; otherwise it changes
     // the selected key, if one is selected.
     bool autoKey() const { return m_autoKey; }
@@ -137,14 +197,6 @@ public:
     // Counts changes of the project's clips and stack: background work tagged with an older
     // revision is stale.
     int revision() const { return m_revision; }
-
-    // The pose and the targets a clip gives at clip time `time`.
-    struct Evaluation {
-        Eigen::VectorXd q;    // rad or m per degree of freedom
-        TaskStack stack;      // the interpolated targets and the tasks active there
-        bool solved = false;  // a task-space segment: q was solved for the targets
-    };
-    Evaluation evaluate(const Clip& clip, double time);
 
     // ---- clip and key edits: each pushes one undo command ----
 
@@ -171,8 +223,8 @@ public:
     // factor becomes `speed`.
     void setClipSpeed(const std::string& id, double speed, const QString& text);
 
-    // Solves the stack from the current configuration with the editor's frame budget.
-    Result<SolveResult> solveFrom(const StackDocument& stack, const Eigen::VectorXd& seed, double budgetMs = 30.0);
+    // Solves `stack` with the document's solver options from `seed`, with the editor's frame budget.
+    Result<SolveResult> solveFrom(const TaskStack& stack, const Eigen::VectorXd& seed, double budgetMs = 30.0);
 
     // The document's state now / applies one (used by the undo commands).
     DocumentState state() const;
@@ -184,33 +236,51 @@ public:
 
 signals:
     void configurationChanged(); // joint values, hence link placements
-    void stackChanged();         // tasks added, removed, reordered, retargeted or edited
-    void targetsChanged();       // the current time moved the targets and active tasks (no edit)
+    void stackChanged();         // tasks added, removed, reordered or edited (structure)
+    void targetsChanged();       // targets or active tasks changed (time, drag, undo), not the tasks
+    void taskChanged(const std::string& taskId); // one task's target changed (a drag update)
+    void unkeyedChanged();       // an unkeyed change appeared or went
+    void evaluationFinishedChanged();
+    void message(const QString& text); // for the status bar: what an edit did beyond the obvious
     void limitsChanged();        // soft limits, locks, weights
     void selectionChanged();
     void solved();               // lastSolve() has a new result
     void fileChanged();          // the file path changed (save as)
     void clipsChanged();         // clips or keys added, removed, moved or edited
+    void clipChanged(const std::string& clipId); // keys of one clip edited
     void timeChanged();          // the current time or clip
     void keySelectionChanged();
 
 private:
     Document(LoadedProject loaded, QString path);
     void updateKinematics();
-    // Builds the state an edit leads to: `edit` changes a copy, then the stack is re-solved.
+    // Builds the state an edit leads to: `edit` changes a copy, then the shown stack is re-solved.
     DocumentState solvedState(DocumentState state);
+    // After an edit of state.q or state.shown's targets: the edit goes where editScope() says.
+    void placeEdit(DocumentState& state) const;
+    // The shown stack from the authored one and the clip at the current time (targets only).
+    void reevaluateTargets();
+    struct Drag;
     void pushState(const QString& text, DocumentState after, int mergeKind = 0, int dragId = 0);
+    void pushCommand(const QString& text, DocumentState before, DocumentState after);
     std::string freshTaskId(const std::string& stem) const;
     Task* findTask(DocumentState& state, const std::string& id);
     Clip* currentClip(DocumentState& state) const;
-    // With a current clip: keys the state's pose (auto-key) or updates the selected key.
-    void recordKey(DocumentState& state) const;
+    // With a current clip: keys the state's pose (auto-key) or updates the selected key; false
+    // when no key took it.
+    bool recordKey(DocumentState& state) const;
     // One undo entry changing the keys `ids` of the current clip; `edit` says whether it changed one.
     void editKeys(const std::vector<std::string>& ids, const QString& text, const std::function<bool(Keyframe&)>& edit);
 
     std::shared_ptr<const Model> m_model;
-    Project m_project;
+    Project m_project; // authored
+    MirrorMap m_mirror; // authored
+    // evaluated
     Eigen::VectorXd m_q;
+    TaskStack m_shown;
+    bool m_unkeyed = false;
+    ClipEvaluation m_eval;
+    std::unique_ptr<Drag> m_drag;
     Anchor m_anchor;
     KinematicsData m_kinematics;
     Solver m_solver;
@@ -218,6 +288,7 @@ private:
     std::vector<Warning> m_warnings;
     RobotChanges m_robotChanges;
     QString m_path;
+    QString m_templateName;
     QUndoStack m_undo;
     int m_selectedLink = -1;
     std::string m_selectedTask;

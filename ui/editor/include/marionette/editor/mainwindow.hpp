@@ -117,7 +117,6 @@ private:
     QToolButton* m_cancelLoad = nullptr;
     QLabel* m_hoverLabel = nullptr;
     QStringList m_packagePaths;
-    MirrorMap m_mirror;
 };
 
 } // namespace marionette::editor

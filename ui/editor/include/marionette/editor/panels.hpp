@@ -30,7 +30,8 @@ class TaskTree : public QTreeWidget {
 public:
     explicit TaskTree(QWidget* parent = nullptr);
     void setDocument(Document* document);
-    void rebuild();
+    void rebuild();    // the structure: levels and tasks
+    void updateRows(); // the texts of the rows as they are (residuals, ranks, unkeyed marks)
     // The level item of `level`, or null.
     QTreeWidgetItem* levelItem(int level) const;
     QTreeWidgetItem* taskItem(const std::string& id) const;

@@ -187,10 +187,7 @@ private:
     QPointF m_pressPosition;
     QPointF m_lastPosition;
     render::Camera m_pressCamera;
-    int m_dragId = 0;
-    int m_dragCounter = 0;
     std::string m_dragTask;
-    int m_dragUndoIndex = -1;            // undo index before the drag started
     Eigen::Vector3d m_dragPlanePoint;    // world, the grabbed point when the drag started
     Eigen::Vector3d m_dragStartTarget;   // world, the task's target when the drag started
     bool m_rotateKey = false;            // R held: a drag turns the grabbed link instead

@@ -1,0 +1,473 @@
+// The editor's document core, headless (QT_QPA_PLATFORM=offscreen) with real widgets: what the
+// animator authored stays apart from what the engine evaluated, the preview is the bake, the pose
+// tool's click and drag, undo that refreshes what the panels show, samples as templates and the
+// lock that tells a live second window from a crashed one.
+
+#include "dialogs.hpp"
+#include "testsupport.hpp"
+
+#include <marionette/bake.hpp>
+#include <marionette/editor/autosave.hpp>
+#include <marionette/editor/document.hpp>
+#include <marionette/editor/exportdialog.hpp>
+#include <marionette/editor/mainwindow.hpp>
+#include <marionette/editor/panels.hpp>
+#include <marionette/editor/viewport.hpp>
+#include <marionette/kinematics.hpp>
+#include <marionette/project.hpp>
+
+#include <QDir>
+#include <QFile>
+#include <QLineEdit>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTreeWidgetItem>
+#include <QUndoStack>
+#include <QtTest>
+
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+#include <fstream>
+
+using namespace marionette;
+using namespace marionette::editor;
+
+class TestDocument : public QObject {
+    Q_OBJECT
+
+private slots:
+    void initTestCase();
+    void unkeyedEditChangesNoClip();
+    void scrubbingLeavesTheProjectUnmodified();
+    void previewEqualsBake_data();
+    void previewEqualsBake();
+    void clickAddsNoTask();
+    void dragLeavesNoStiffLink();
+    void dragUpdateCopiesNoProject();
+    void ringOnPositionTaskIsOneLabelledStep();
+    void undoRefreshesResidualsAndSolver();
+    void sampleOpensAsUntitledCopy();
+    void secondWindowIsNotACrash();
+};
+
+namespace {
+
+// A shown main window with a file open and its meshes loaded.
+struct Window {
+    MainWindow window;
+    bool opened = false;
+    explicit Window(const QString& path)
+    {
+        window.resize(1200, 800);
+        window.show();
+        if (!QTest::qWaitForWindowExposed(&window))
+            qWarning("the window was not exposed");
+        if (path.isEmpty())
+            return;
+        const QPointer<QTimer> answer = test::answerNextDialog({QStringLiteral("No"), QStringLiteral("OK")});
+        opened = window.openFile(path);
+        if (answer)
+            answer->deleteLater();
+        if (opened)
+            window.viewport()->waitForMeshes();
+    }
+    Document& document() { return *window.document(); }
+    Viewport& viewport() { return *window.viewport(); }
+};
+
+QString samplePath(const char* name) { return QStringLiteral(MARIONETTE_SOURCE_DIR "/resources/projects/") + QLatin1String(name); }
+
+QByteArray readAll(const QString& path)
+{
+    QFile file(path);
+    return file.open(QIODevice::ReadOnly) ? file.readAll() : QByteArray();
+}
+
+nlohmann::json readJson(const QString& path)
+{
+    std::ifstream in(path.toStdString());
+    return nlohmann::json::parse(in, nullptr, false);
+}
+
+// Every clip of a project file baked, as `marionette-cli bake` does: positions by clip id.
+std::map<std::string, Eigen::MatrixXd> bakeAll(const QString& path)
+{
+    std::map<std::string, Eigen::MatrixXd> baked;
+    auto loaded = loadProject(path.toStdString());
+    if (!loaded) {
+        qWarning("%s", loaded.error().message().c_str());
+        return baked;
+    }
+    Solver solver(loaded->model);
+    for (const Clip& clip : loaded->project.clips) {
+        auto result = bakeClip(loaded->project, *loaded->model, clip, solverFunction(solver));
+        if (result)
+            baked[clip.id] = result->positions;
+        else
+            qWarning("%s", result.error().message().c_str());
+    }
+    return baked;
+}
+
+bool identical(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b)
+{
+    return a.rows() == b.rows() && a.cols() == b.cols() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+Eigen::Vector3d worldOf(Document& document, const char* link)
+{
+    return document.linkInWorld(document.model().findLink(link)).translation();
+}
+
+// A drag in `steps` mouse moves, as a hand would make it.
+void drag(QWidget* widget, QPoint from, QPoint to, int steps = 10)
+{
+    QTest::mousePress(widget, Qt::LeftButton, Qt::NoModifier, from);
+    for (int i = 1; i <= steps; ++i) {
+        const QPoint at = from + (to - from) * i / steps;
+        QMouseEvent move(QEvent::MouseMove, QPointF(at), widget->mapToGlobal(QPointF(at)), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+        QApplication::sendEvent(widget, &move);
+    }
+    QTest::mouseRelease(widget, Qt::LeftButton, Qt::NoModifier, to);
+}
+
+// kid (fresh from its URDF) seen from the front, its right hand in the middle of the view
+QPoint lookAtRightHand(Window& w)
+{
+    Viewport& viewport = w.viewport();
+    viewport.setViewPreset(QStringLiteral("front"));
+    render::Camera camera = viewport.camera();
+    camera.target = worldOf(w.document(), "r_hand");
+    camera.distance = 0.5;
+    viewport.setCamera(camera);
+    const auto pixel = viewport.project(worldOf(w.document(), "r_hand"));
+    return pixel ? pixel->toPoint() : QPoint(-1, -1);
+}
+
+int tasksOnLink(const TaskStack& stack, int link)
+{
+    int count = 0;
+    for (const Task& task : stack.tasks)
+        count += task.link == link ? 1 : 0;
+    return count;
+}
+
+} // namespace
+
+void TestDocument::initTestCase()
+{
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("MarionetteTests"));
+    QCoreApplication::setApplicationName(QStringLiteral("test_document"));
+    QDir(AutoSave::recoveryFolder()).removeRecursively();
+}
+
+void TestDocument::unkeyedEditChangesNoClip()
+{
+    // the wave with a second clip, saved: what every clip bakes to
+    QTemporaryDir folder;
+    const QString path = folder.filePath(QStringLiteral("two_clips.marionette"));
+    {
+        auto opened = Document::open(samplePath("kid_wave.marionette"));
+        QVERIFY(opened);
+        Document& document = **opened;
+        document.duplicateClip("wave");
+        QCOMPARE(int(document.clips().size()), 2);
+        QVERIFY(!document.save(path));
+    }
+    const auto before = bakeAll(path);
+    QCOMPARE(int(before.size()), 2);
+
+    auto opened = Document::open(path);
+    QVERIFY(opened);
+    Document& document = **opened;
+    document.setCurrentClip("wave");
+    document.setCurrentTime(0.0);
+    QVERIFY(document.selectedKeys().empty());
+    QVERIFY(!document.autoKey());
+    // the left hand (a target no key of the wave holds) moved by 8 cm with no key selected
+    const Task* hand = document.stack().find("l_hand");
+    QVERIFY(hand);
+    document.moveTarget("l_hand", hand->targetPosition + Eigen::Vector3d(0.0, 0.02, 0.08));
+    QVERIFY(document.hasUnkeyedChange());
+    QVERIFY(document.editScope() == EditScope::Unkeyed);
+    // working in the other clip, then saving and reloading
+    const std::string other = document.clips()[1].id;
+    document.setCurrentClip(other);
+    QVERIFY(!document.hasUnkeyedChange()); // the change went with the time
+    QVERIFY(!document.save(path));
+    const auto after = bakeAll(path);
+    QCOMPARE(int(after.size()), 2);
+    for (const auto& [clip, positions] : before) {
+        QVERIFY2(after.count(clip), clip.c_str());
+        QVERIFY2(identical(positions, after.at(clip)), qPrintable(QStringLiteral("clip %1 bakes differently after an unkeyed edit").arg(QString::fromStdString(clip))));
+    }
+}
+
+void TestDocument::scrubbingLeavesTheProjectUnmodified()
+{
+    QTemporaryDir folder;
+    auto opened = Document::open(samplePath("kid_wave.marionette"));
+    QVERIFY(opened);
+    Document& document = **opened;
+    const QString first = folder.filePath(QStringLiteral("first.marionette"));
+    QVERIFY(!document.saveCopy(first));
+    const int revision = document.revision();
+    for (const double time : {0.35, 1.5, 4.2, 7.0, 2.25})
+        document.setCurrentTime(time);
+    QVERIFY(!document.isModified());
+    QCOMPARE(document.undoStack()->count(), 0);
+    QCOMPARE(document.revision(), revision);
+    // the targets shown moved with the clip, the authored ones did not
+    const Task* shown = document.stack().find("r_hand");
+    const Task* authored = document.authoredStack().find("r_hand");
+    QVERIFY(shown && authored);
+    QVERIFY((shown->targetPosition - authored->targetPosition).norm() > 1e-3);
+    const QString second = folder.filePath(QStringLiteral("second.marionette"));
+    QVERIFY(!document.saveCopy(second));
+    const nlohmann::json a = readJson(first), b = readJson(second);
+    QVERIFY(a.is_object() && b.is_object());
+    for (const char* section : {"stack", "clips", "anchor", "contacts", "export", "robot"})
+        QVERIFY2(a[section] == b[section], qPrintable(QStringLiteral("scrubbing changed the project's %1").arg(QLatin1String(section))));
+}
+
+void TestDocument::previewEqualsBake_data()
+{
+    QTest::addColumn<QString>("file");
+    for (const char* name : {"kid_wave.marionette", "kid_squat.marionette", "kid_kick.marionette", "arm7_square.marionette"})
+        QTest::newRow(name) << samplePath(name);
+}
+
+void TestDocument::previewEqualsBake()
+{
+    QFETCH(QString, file);
+    auto loaded = loadProject(file.toStdString());
+    QVERIFY(loaded);
+    auto opened = Document::open(file);
+    QVERIFY(opened);
+    Document& document = **opened;
+    Solver solver(loaded->model);
+    for (const Clip& clip : loaded->project.clips) {
+        auto baked = bakeClip(loaded->project, *loaded->model, clip, solverFunction(solver));
+        QVERIFY2(baked, baked ? "" : baked.error().message().c_str());
+        document.setCurrentClip(clip.id);
+        int solvedFrames = 0;
+        for (int f = 0; f < baked->frameCount(); f += 10) {
+            // the frame the user scrubs to, left to finish when the editor is idle
+            document.setCurrentTime(std::min(clip.duration, baked->time(f) * clip.speed));
+            QCoreApplication::processEvents();
+            QVERIFY(document.evaluationFinished());
+            const double difference = (document.configuration() - baked->positions.col(f)).cwiseAbs().maxCoeff();
+            QVERIFY2(difference <= 1e-9, qPrintable(QStringLiteral("clip %1, frame %2 (%3 s): the preview is %4 rad from the bake")
+                                                         .arg(QString::fromStdString(clip.name)).arg(f).arg(baked->time(f)).arg(difference)));
+            solvedFrames += baked->spaces[f] == InterpolationSpace::Task ? 1 : 0;
+        }
+        qInfo("%s: %d of the frames compared were solved", clip.name.c_str(), solvedFrames);
+    }
+}
+
+void TestDocument::clickAddsNoTask()
+{
+    Window w(QString::fromStdString(test::robotPath("kid/kid.urdf")));
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    const QPoint hand = lookAtRightHand(w);
+    QVERIFY(w.viewport().rect().contains(hand));
+    const std::size_t tasks = document.stack().tasks.size();
+    const std::size_t authored = document.authoredStack().tasks.size();
+    const Eigen::VectorXd q = document.configuration();
+    QTest::mouseClick(&w.viewport(), Qt::LeftButton, Qt::NoModifier, hand);
+    QCOMPARE(document.selectedLink(), document.model().findLink("r_hand")); // a click selects
+    QCOMPARE(document.stack().tasks.size(), tasks);                         // and changes nothing else
+    QCOMPARE(document.authoredStack().tasks.size(), authored);
+    QCOMPARE(document.undoStack()->count(), 0);
+    QVERIFY(!document.isModified());
+    QVERIFY(document.configuration() == q);
+}
+
+void TestDocument::dragLeavesNoStiffLink()
+{
+    Window w(QString::fromStdString(test::robotPath("kid/kid.urdf")));
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    const int link = document.model().findLink("r_hand");
+    const QPoint hand = lookAtRightHand(w);
+    QCOMPARE(tasksOnLink(document.stack(), link), 0);
+    const Eigen::Vector3d start = worldOf(document, "r_hand");
+    const Eigen::VectorXd before = document.configuration();
+    drag(&w.viewport(), hand, hand + QPoint(60, -40));
+    // the pose stays where the drag left it
+    const double moved = (worldOf(document, "r_hand") - start).norm();
+    QVERIFY2(moved > 0.01, qPrintable(QStringLiteral("the hand moved %1 m").arg(moved)));
+    QCOMPARE(document.undoStack()->count(), 1);
+    // and nothing holds the hand there: no task on it, shown or authored
+    QCOMPARE(tasksOnLink(document.stack(), link), 0);
+    QCOMPARE(tasksOnLink(document.authoredStack(), link), 0);
+    for (const Task& task : document.authoredStack().tasks)
+        QVERIFY2(task.id.rfind("drag_", 0) != 0, task.id.c_str());
+    QVERIFY(!document.stack().find(document.selectedTask()) || document.selectedTask().empty());
+    document.undoStack()->undo();
+    QVERIFY(document.configuration() == before);
+}
+
+void TestDocument::dragUpdateCopiesNoProject()
+{
+    // the drag session takes one snapshot at its start and none per update
+    auto opened = Document::open(samplePath("kid_wave.marionette"));
+    QVERIFY(opened);
+    Document& document = **opened;
+    const std::string task = document.beginDrag(document.model().findLink("r_hand"), Eigen::Vector3d::Zero());
+    QCOMPARE(task, std::string("r_hand"));
+    const Eigen::Vector3d start = document.stack().find(task)->targetPosition;
+    const long long snapshots = Document::snapshotCount();
+    for (int i = 1; i <= 20; ++i)
+        document.dragTo(start + Eigen::Vector3d(0.0, 0.001 * i, 0.001 * i));
+    QCOMPARE(Document::snapshotCount() - snapshots, 0LL);
+    QCOMPARE(document.undoStack()->count(), 0);
+    document.commitDrag();
+    QCOMPARE(document.undoStack()->count(), 1);
+}
+
+void TestDocument::ringOnPositionTaskIsOneLabelledStep()
+{
+    Window w(QString::fromStdString(test::robotPath("arm7/arm7.urdf")));
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    Viewport& viewport = w.viewport();
+    Eigen::VectorXd ready(7);
+    ready << 0, 0.3, 0, -2.0, 0, 0.84, 0;
+    document.setPose(ready, QStringLiteral("ready"));
+    const int tool = document.model().findLink("tool0");
+    Task position;
+    position.id = "tool";
+    position.name = "tool";
+    position.kind = TaskKind::Position;
+    position.level = 3;
+    position.base = document.anchorLink();
+    position.link = tool;
+    position.targetPosition = relativeTransform(document.model(), document.kinematics(), position.base, tool).translation();
+    document.addTask(position);
+    viewport.setViewPreset(QStringLiteral("front"));
+    render::Camera camera = viewport.camera();
+    camera.target = document.linkInWorld(tool).translation();
+    camera.distance = 0.8;
+    viewport.setCamera(camera);
+    document.selectLink(tool);
+    QTest::keyClick(&viewport, Qt::Key_E);
+    const auto grab = viewport.handlePosition(Viewport::GizmoHandle::RingX);
+    const auto center = viewport.project(*viewport.gizmoCenter());
+    QVERIFY(grab && center);
+
+    QSignalSpy messages(&document, &Document::message);
+    const Eigen::VectorXd before = document.configuration();
+    const int undoBefore = document.undoStack()->count();
+    const QPointF from = *grab - *center;
+    const double turn = M_PI / 6.0;
+    const QPointF to(from.x() * std::cos(turn) + from.y() * std::sin(turn), -from.x() * std::sin(turn) + from.y() * std::cos(turn));
+    drag(&viewport, grab->toPoint(), (*center + to).toPoint());
+
+    // one step, saying what happened to the task, in the undo text and the status bar
+    QCOMPARE(document.undoStack()->count(), undoBefore + 1);
+    QVERIFY(document.stack().find("tool")->kind == TaskKind::Pose);
+    QVERIFY(document.authoredStack().find("tool")->kind == TaskKind::Pose);
+    const QString text = document.undoStack()->text(document.undoStack()->count() - 1);
+    QVERIFY2(text.contains(QStringLiteral("pose task")), qPrintable(text));
+    QVERIFY(messages.count() >= 1);
+    QVERIFY2(messages.first().first().toString().contains(QStringLiteral("orientation")), qPrintable(messages.first().first().toString()));
+    // the tool turned
+    QVERIFY((document.configuration() - before).norm() > 1e-3);
+    // and one undo gives the position task back
+    document.undoStack()->undo();
+    QVERIFY(document.stack().find("tool")->kind == TaskKind::Position);
+    QVERIFY(document.authoredStack().find("tool")->kind == TaskKind::Position);
+    QVERIFY(document.configuration() == before);
+}
+
+void TestDocument::undoRefreshesResidualsAndSolver()
+{
+    Window w(samplePath("kid_wave.marionette"));
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    TaskTree* tree = w.window.taskPanel()->tree();
+    const Eigen::Vector3d start = document.stack().find("r_hand")->targetPosition;
+    const auto residual = [&] { return tree->taskItem("r_hand")->text(3); };
+    document.moveTarget("r_hand", start + Eigen::Vector3d(0.0, -0.01, 0.01)); // within reach
+    QVERIFY2(residual().toDouble() < 1e-3, qPrintable(residual()));
+    const QString reached = w.window.solverPanel()->text();
+    document.moveTarget("r_hand", start + Eigen::Vector3d(0.6, 0.0, 0.6)); // far out of reach
+    QVERIFY2(residual().toDouble() > 0.1, qPrintable(residual()));
+    QVERIFY(w.window.solverPanel()->text().contains(QStringLiteral("not reached")));
+    document.undoStack()->undo();
+    // the rows and the solver panel show the restored pose, not the undone solve
+    QVERIFY2(residual().toDouble() < 1e-3, qPrintable(residual()));
+    QCOMPARE(w.window.solverPanel()->text(), reached);
+    document.undoStack()->redo();
+    QVERIFY2(residual().toDouble() > 0.1, qPrintable(residual()));
+}
+
+void TestDocument::sampleOpensAsUntitledCopy()
+{
+    const QString sample = MainWindow::sampleProject();
+    const QByteArray original = readAll(sample);
+    QVERIFY(!original.isEmpty());
+    const QString sampleFolder = QFileInfo(sample).absolutePath();
+    {
+        Window w(sample);
+        QVERIFY(w.opened);
+        Document& document = w.document();
+        QVERIFY(document.filePath().isEmpty()); // Save asks where
+        QVERIFY(w.window.windowTitle().contains(QStringLiteral("kid_wave")));
+        QVERIFY(!document.isModified());
+        document.moveTarget("r_hand", document.stack().find("r_hand")->targetPosition + Eigen::Vector3d(0.0, -0.02, 0.02));
+        // autosave writes elsewhere
+        QVERIFY(!w.window.autoSave()->writeNow());
+        const QString recovery = w.window.autoSave()->recoveryPath();
+        QVERIFY(QFile::exists(recovery));
+        QVERIFY2(!QFileInfo(recovery).absolutePath().startsWith(sampleFolder), qPrintable(recovery));
+        QVERIFY(!QFile::exists(sampleFolder + QStringLiteral("/.kid_wave.marionette.recovery")));
+        // the export dialog proposes a folder outside the install and the source tree
+        ExportDialog dialog(document, &w.window);
+        const auto* path = dialog.findChild<QLineEdit*>(QStringLiteral("exportPath"));
+        QVERIFY(path);
+        QVERIFY2(!QFileInfo(path->text()).absolutePath().startsWith(sampleFolder), qPrintable(path->text()));
+        QVERIFY2(!QFileInfo(path->text()).absolutePath().startsWith(QStringLiteral(MARIONETTE_SOURCE_DIR)), qPrintable(path->text()));
+        w.window.autoSave()->discard();
+    }
+    QCOMPARE(readAll(sample), original);
+}
+
+void TestDocument::secondWindowIsNotACrash()
+{
+    QTemporaryDir folder;
+    const QString project = folder.filePath(QStringLiteral("live.marionette"));
+    auto* first = new Window(samplePath("kid_wave.marionette"));
+    QVERIFY(first->opened);
+    QVERIFY(first->window.saveAs(project));
+    first->document().moveTarget("r_hand", first->document().stack().find("r_hand")->targetPosition + Eigen::Vector3d(0.0, -0.02, 0.02));
+    QVERIFY(!first->window.autoSave()->writeNow());
+    const QString recovery = first->window.autoSave()->recoveryPath();
+    QVERIFY(QFile::exists(recovery));
+
+    // a second window while the first still works: nothing to recover, no question asked
+    {
+        Window second{QString()};
+        QVERIFY(!AutoSave::pendingRecoveries().contains(recovery));
+        QString question;
+        const QPointer<QTimer> answer = test::answerNextDialog({QStringLiteral("Later")}, &question);
+        QVERIFY(!second.window.offerRecovery());
+        QCoreApplication::processEvents();
+        QVERIFY2(question.isEmpty(), qPrintable(question));
+        if (answer)
+            answer->deleteLater();
+    }
+    // the first window goes away without closing (as in a crash): now its work is recoverable
+    first->window.hide();
+    delete first;
+    QVERIFY(AutoSave::pendingRecoveries().contains(recovery));
+    AutoSave::forget(recovery);
+}
+
+QTEST_MAIN(TestDocument)
+#include "test_document.moc"

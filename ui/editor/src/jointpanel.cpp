@@ -1,0 +1,195 @@
+// The joint panel: values, sliders, soft limits, locks and weights per degree of freedom.
+#include "marionette/editor/panels.hpp"
+
+#include "marionette/editor/document.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QDropEvent>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMenu>
+#include <QMimeData>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QSlider>
+#include <QTableWidget>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace marionette::editor {
+
+// ---- joint panel -----------------------------------------------------------------------------
+
+JointPanel::JointPanel(QWidget* parent) : QWidget(parent), m_table(new QTableWidget(this)), m_keepTasks(new QCheckBox(tr("Keep tasks (re-solve)"), this))
+{
+    m_keepTasks->setChecked(true);
+    m_keepTasks->setToolTip(tr("When on, changing a joint re-solves the stack so that pinned tasks hold"));
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(2, 2, 2, 2);
+    layout->addWidget(m_keepTasks);
+    layout->addWidget(m_table);
+    m_table->setColumnCount(ColumnCount);
+    m_table->setHorizontalHeaderLabels({tr("Joint"), tr("Value"), QString(), tr("Soft min"), tr("Soft max"), tr("URDF limits"), tr("Lock"), tr("Weight")});
+    m_table->verticalHeader()->hide();
+    m_table->horizontalHeader()->setSectionResizeMode(Slider, QHeaderView::Stretch);
+}
+
+double JointPanel::displayFactor(int dof) const
+{
+    const Joint& joint = m_document->model().joints[m_document->model().dofJoints[dof]];
+    return joint.type == JointType::Prismatic ? 1000.0 : 180.0 / M_PI;
+}
+
+void JointPanel::setDocument(Document* document)
+{
+    if (m_document)
+        disconnect(m_document, nullptr, this, nullptr);
+    m_document = document;
+    rebuild();
+    if (m_document) {
+        connect(m_document, &Document::configurationChanged, this, &JointPanel::refreshValues);
+        connect(m_document, &Document::limitsChanged, this, &JointPanel::refreshLimits);
+    }
+}
+
+void JointPanel::rebuild()
+{
+    m_updating = true;
+    m_table->setRowCount(0);
+    if (!m_document) {
+        m_updating = false;
+        return;
+    }
+    const Model& model = m_document->model();
+    m_table->setRowCount(model.dofCount());
+    for (int d = 0; d < model.dofCount(); ++d) {
+        const Joint& joint = model.joints[model.dofJoints[d]];
+        const double factor = displayFactor(d);
+        const QString unit = joint.type == JointType::Prismatic ? tr(" mm") : tr(" °");
+        const double urdfLower = std::isfinite(joint.limits.lower) ? joint.limits.lower * factor : -36000.0;
+        const double urdfUpper = std::isfinite(joint.limits.upper) ? joint.limits.upper * factor : 36000.0;
+        auto* name = new QTableWidgetItem(QString::fromStdString(joint.name));
+        name->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+        m_table->setItem(d, Name, name);
+
+        auto* value = new QDoubleSpinBox;
+        value->setDecimals(joint.type == JointType::Prismatic ? 2 : 1);
+        value->setRange(urdfLower, urdfUpper);
+        value->setSuffix(unit);
+        value->setKeyboardTracking(false);
+        connect(value, &QDoubleSpinBox::valueChanged, this, [this, d](double shown) {
+            if (!m_updating)
+                m_document->setJointValue(d, shown / displayFactor(d), m_keepTasks->isChecked());
+        });
+        m_table->setCellWidget(d, Value, value);
+
+        auto* slider = new QSlider(Qt::Horizontal);
+        slider->setRange(0, 1000);
+        connect(slider, &QSlider::sliderPressed, this, [this] { m_sliderDrag = 1 + (m_sliderDrag + 1) % 100000; });
+        connect(slider, &QSlider::sliderReleased, this, [this] { m_sliderDrag = 0; });
+        connect(slider, &QSlider::valueChanged, this, [this, d](int position) {
+            if (m_updating)
+                return;
+            const double lower = m_document->lowerLimits()[d];
+            const double upper = m_document->upperLimits()[d];
+            const double lo = std::isfinite(lower) ? lower : -M_PI;
+            const double hi = std::isfinite(upper) ? upper : M_PI;
+            m_document->setJointValue(d, lo + (hi - lo) * position / 1000.0, m_keepTasks->isChecked(), m_sliderDrag ? 50000 + m_sliderDrag : 0);
+        });
+        m_table->setCellWidget(d, Slider, slider);
+
+        for (const int column : {int(SoftLower), int(SoftUpper)}) {
+            auto* bound = new QDoubleSpinBox;
+            bound->setDecimals(value->decimals());
+            bound->setRange(urdfLower, urdfUpper);
+            bound->setSuffix(unit);
+            bound->setKeyboardTracking(false);
+            connect(bound, &QDoubleSpinBox::valueChanged, this, [this, d] {
+                if (m_updating)
+                    return;
+                const auto* lower = static_cast<QDoubleSpinBox*>(m_table->cellWidget(d, SoftLower));
+                const auto* upper = static_cast<QDoubleSpinBox*>(m_table->cellWidget(d, SoftUpper));
+                m_document->setSoftLimits(d, lower->value() / displayFactor(d), upper->value() / displayFactor(d));
+            });
+            m_table->setCellWidget(d, column, bound);
+        }
+        auto* range = new QTableWidgetItem(std::isfinite(joint.limits.lower)
+                                               ? QStringLiteral("%1 … %2%3").arg(urdfLower, 0, 'f', 1).arg(urdfUpper, 0, 'f', 1).arg(unit)
+                                               : tr("unbounded"));
+        range->setFlags(Qt::ItemIsEnabled);
+        m_table->setItem(d, Range, range);
+
+        auto* lock = new QCheckBox;
+        connect(lock, &QCheckBox::toggled, this, [this, d](bool on) {
+            if (!m_updating)
+                m_document->setJointLocked(d, on);
+        });
+        m_table->setCellWidget(d, Lock, lock);
+
+        auto* weight = new QDoubleSpinBox;
+        weight->setRange(0.01, 100.0);
+        weight->setDecimals(2);
+        weight->setKeyboardTracking(false);
+        connect(weight, &QDoubleSpinBox::valueChanged, this, [this, d](double w) {
+            if (!m_updating)
+                m_document->setJointWeight(d, w);
+        });
+        m_table->setCellWidget(d, Weight, weight);
+    }
+    m_table->resizeColumnsToContents();
+    m_updating = false;
+    refreshLimits();
+    refreshValues();
+}
+
+void JointPanel::refreshValues()
+{
+    if (!m_document || m_table->rowCount() != m_document->model().dofCount())
+        return;
+    m_updating = true;
+    const Eigen::VectorXd& q = m_document->configuration();
+    const Eigen::VectorXd lower = m_document->lowerLimits();
+    const Eigen::VectorXd upper = m_document->upperLimits();
+    for (int d = 0; d < q.size(); ++d) {
+        static_cast<QDoubleSpinBox*>(m_table->cellWidget(d, Value))->setValue(q[d] * displayFactor(d));
+        const double lo = std::isfinite(lower[d]) ? lower[d] : -M_PI;
+        const double hi = std::isfinite(upper[d]) ? upper[d] : M_PI;
+        auto* slider = static_cast<QSlider*>(m_table->cellWidget(d, Slider));
+        if (!slider->isSliderDown())
+            slider->setValue(hi > lo ? int(std::lround(1000.0 * (q[d] - lo) / (hi - lo))) : 0);
+    }
+    m_updating = false;
+}
+
+void JointPanel::refreshLimits()
+{
+    if (!m_document || m_table->rowCount() != m_document->model().dofCount())
+        return;
+    m_updating = true;
+    const Eigen::VectorXd lower = m_document->lowerLimits();
+    const Eigen::VectorXd upper = m_document->upperLimits();
+    const SolverOptions& options = m_document->solverOptions();
+    for (int d = 0; d < lower.size(); ++d) {
+        const double factor = displayFactor(d);
+        auto* low = static_cast<QDoubleSpinBox*>(m_table->cellWidget(d, SoftLower));
+        auto* high = static_cast<QDoubleSpinBox*>(m_table->cellWidget(d, SoftUpper));
+        low->setValue(std::isfinite(lower[d]) ? lower[d] * factor : low->minimum());
+        high->setValue(std::isfinite(upper[d]) ? upper[d] * factor : high->maximum());
+        static_cast<QCheckBox*>(m_table->cellWidget(d, Lock))->setChecked(d < int(options.locked.size()) && options.locked[d]);
+        static_cast<QDoubleSpinBox*>(m_table->cellWidget(d, Weight))
+            ->setValue(options.jointWeights.size() == lower.size() ? options.jointWeights[d] : 1.0);
+    }
+    m_updating = false;
+}
+
+} // namespace marionette::editor

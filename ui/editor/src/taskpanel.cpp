@@ -1,0 +1,464 @@
+// The task stack panel: the tree of priority levels and tasks, and its buttons.
+#include "marionette/editor/panels.hpp"
+
+#include "marionette/editor/document.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QDropEvent>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMenu>
+#include <QMimeData>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QSlider>
+#include <QTableWidget>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace marionette::editor {
+
+namespace {
+
+constexpr int TaskIdRole = Qt::UserRole + 1;
+constexpr int LevelRole = Qt::UserRole + 2;
+constexpr int LoopLevel = -1000000; // the group of loop closures, above every level
+
+int displayLevel(const Task& task) { return task.kind == TaskKind::LoopClosure ? LoopLevel : task.level; }
+
+QString taskLabel(const Task& task) { return QString::fromStdString(task.name.empty() ? task.id : task.name); }
+
+QString residualText(const Document& document, const std::string& id)
+{
+    if (!document.lastSolve())
+        return {};
+    for (const TaskReport& report : document.lastSolve()->tasks)
+        if (report.id == id)
+            return QString::number(report.residual, 'g', 3);
+    return {};
+}
+
+} // namespace
+
+
+// ---- task tree -------------------------------------------------------------------------------
+
+TaskTree::TaskTree(QWidget* parent) : QTreeWidget(parent)
+{
+    setColumnCount(4);
+    setHeaderLabels({tr("Task"), tr("Kind"), tr("Weight"), tr("Residual")});
+    header()->setSectionResizeMode(0, QHeaderView::Stretch);
+    for (int column = 1; column < 4; ++column)
+        header()->setSectionResizeMode(column, QHeaderView::ResizeToContents);
+    // DragDrop rather than InternalMove: the drop is ours to interpret (dropEvent), and drops
+    // from elsewhere are refused there
+    setDragDropMode(QAbstractItemView::DragDrop);
+    setSelectionMode(QAbstractItemView::SingleSelection);
+    setDefaultDropAction(Qt::MoveAction);
+    viewport()->setAcceptDrops(true);
+    connect(this, &QTreeWidget::itemChanged, this, [this](QTreeWidgetItem* item, int column) {
+        if (m_rebuilding || !m_document || column != 0)
+            return;
+        const std::string id = taskId(item);
+        if (!id.empty())
+            m_document->setTaskEnabled(id, item->checkState(0) == Qt::Checked);
+    });
+    connect(this, &QTreeWidget::currentItemChanged, this, [this](QTreeWidgetItem* item) {
+        if (!m_rebuilding && m_document && item)
+            m_document->selectTask(taskId(item));
+    });
+}
+
+void TaskTree::setDocument(Document* document)
+{
+    if (m_document)
+        disconnect(m_document, nullptr, this, nullptr);
+    m_document = document;
+    if (m_document) {
+        // the structure rebuilds the tree; targets, solves and unkeyed changes update its rows
+        connect(m_document, &Document::stackChanged, this, &TaskTree::rebuild);
+        connect(m_document, &Document::targetsChanged, this, &TaskTree::updateRows);
+        connect(m_document, &Document::solved, this, &TaskTree::updateRows);
+        connect(m_document, &Document::unkeyedChanged, this, &TaskTree::updateRows);
+        connect(m_document, &Document::selectionChanged, this, [this] {
+            if (QTreeWidgetItem* item = taskItem(m_document->selectedTask()); item && item != currentItem()) {
+                const QSignalBlocker blocker(this);
+                setCurrentItem(item);
+            }
+        });
+    }
+    rebuild();
+}
+
+std::string TaskTree::taskId(const QTreeWidgetItem* item)
+{
+    return item ? item->data(0, TaskIdRole).toString().toStdString() : std::string();
+}
+
+int TaskTree::levelOf(const QTreeWidgetItem* item)
+{
+    return item ? item->data(0, LevelRole).toInt() : 0;
+}
+
+QTreeWidgetItem* TaskTree::levelItem(int level) const
+{
+    for (int i = 0; i < topLevelItemCount(); ++i)
+        if (levelOf(topLevelItem(i)) == level)
+            return topLevelItem(i);
+    return nullptr;
+}
+
+QTreeWidgetItem* TaskTree::taskItem(const std::string& id) const
+{
+    if (id.empty())
+        return nullptr;
+    for (int i = 0; i < topLevelItemCount(); ++i)
+        for (int j = 0; j < topLevelItem(i)->childCount(); ++j)
+            if (taskId(topLevelItem(i)->child(j)) == id)
+                return topLevelItem(i)->child(j);
+    return nullptr;
+}
+
+void TaskTree::rebuild()
+{
+    m_rebuilding = true;
+    const std::string current = m_document ? m_document->selectedTask() : std::string();
+    clear();
+    if (!m_document) {
+        m_rebuilding = false;
+        return;
+    }
+    const Document& document = *m_document;
+    std::set<int> levels;
+    for (const Task& task : document.stack().tasks)
+        levels.insert(displayLevel(task));
+    int next = 1;
+    for (const int level : levels)
+        if (level != LoopLevel)
+            next = std::max(next, level + 1);
+    levels.insert(next); // an empty level to drop tasks into
+    std::map<int, const LevelReport*> reports;
+    if (document.lastSolve())
+        for (const LevelReport& report : document.lastSolve()->levels)
+            reports[report.level] = &report;
+    for (const int level : levels) {
+        auto* group = new QTreeWidgetItem(this);
+        group->setData(0, LevelRole, level);
+        group->setFlags(Qt::ItemIsEnabled | Qt::ItemIsDropEnabled);
+        group->setFirstColumnSpanned(true);
+    }
+    for (const Task& task : document.stack().tasks) {
+        QTreeWidgetItem* group = levelItem(displayLevel(task));
+        auto* item = new QTreeWidgetItem(group);
+        item->setData(0, TaskIdRole, QString::fromStdString(task.id));
+        item->setData(0, LevelRole, displayLevel(task));
+        Qt::ItemFlags flags = Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemIsUserCheckable;
+        if (task.kind != TaskKind::LoopClosure)
+            flags |= Qt::ItemIsDragEnabled;
+        item->setFlags(flags);
+        if (task.id == current)
+            setCurrentItem(item);
+    }
+    m_rebuilding = false;
+    updateRows();
+    expandAll();
+}
+
+void TaskTree::updateRows()
+{
+    if (!m_document)
+        return;
+    const Document& document = *m_document;
+    // rows stand for the tasks as they are: a change of the structure rebuilds instead
+    int rows = 0;
+    for (int i = 0; i < topLevelItemCount(); ++i)
+        rows += topLevelItem(i)->childCount();
+    if (rows != int(document.stack().tasks.size())) {
+        rebuild();
+        return;
+    }
+    for (const Task& task : document.stack().tasks) {
+        const QTreeWidgetItem* row = taskItem(task.id);
+        if (!row || levelOf(row) != displayLevel(task)) {
+            rebuild();
+            return;
+        }
+    }
+    m_rebuilding = true;
+    std::map<int, const LevelReport*> reports;
+    if (document.lastSolve())
+        for (const LevelReport& report : document.lastSolve()->levels)
+            reports[report.level] = &report;
+    for (int i = 0; i < topLevelItemCount(); ++i) {
+        QTreeWidgetItem* group = topLevelItem(i);
+        const int level = levelOf(group);
+        QString text = level == LoopLevel ? tr("Loop closures") : tr("Level %1").arg(level);
+        const bool empty = group->childCount() == 0;
+        if (empty)
+            text += tr(" (drop a task here)");
+        group->setForeground(0, palette().color(QPalette::Text));
+        group->setToolTip(0, QString());
+        if (const auto report = reports.find(level); report != reports.end() && !empty) {
+            text += tr(" · rank %1 of %2 · defect %3").arg(report->second->rank).arg(report->second->rows).arg(report->second->rankDefect, 0, 'f', 2);
+            if (report->second->rankDefect > 0.5 && level != LoopLevel) {
+                group->setForeground(0, QColor(230, 140, 40));
+                group->setToolTip(0, tr("This level is near singular: its tasks cannot all be met at once."));
+            }
+        }
+        group->setText(0, text);
+    }
+    const std::vector<std::string> unkeyed = document.unkeyedTasks();
+    for (const Task& task : document.stack().tasks) {
+        QTreeWidgetItem* item = taskItem(task.id);
+        const bool changed = std::find(unkeyed.begin(), unkeyed.end(), task.id) != unkeyed.end();
+        item->setText(0, changed ? tr("%1 ◇ unkeyed").arg(taskLabel(task)) : taskLabel(task));
+        item->setForeground(0, changed ? QColor(230, 140, 40) : palette().color(QPalette::Text));
+        item->setToolTip(0, changed ? tr("Changed but not keyed: K keys it; it goes when the time changes") : QString());
+        item->setText(1, QString::fromStdString(std::string(toString(task.kind))));
+        item->setText(2, QString::number(task.weight, 'g', 3));
+        item->setText(3, residualText(document, task.id));
+        item->setCheckState(0, task.enabled ? Qt::Checked : Qt::Unchecked);
+        const QString residual = item->text(3);
+        const bool missed = !residual.isEmpty() && residual.toDouble() > 1e-3 && task.enabled;
+        item->setForeground(3, missed ? QColor(230, 80, 60) : palette().color(QPalette::Text));
+        item->setToolTip(3, missed ? tr("The target is not reached: out of reach, or held back by a more important task or a joint limit.") : QString());
+    }
+    m_rebuilding = false;
+}
+
+void TaskTree::dragMoveEvent(QDragMoveEvent* event)
+{
+    QTreeWidget::dragMoveEvent(event);
+    if (!event->source() || event->source() == this)
+        event->acceptProposedAction();
+}
+
+void TaskTree::dropEvent(QDropEvent* event)
+{
+    if (!m_document || (event->source() && event->source() != this)) {
+        event->ignore();
+        return;
+    }
+    const QList<QTreeWidgetItem*> selected = selectedItems();
+    const std::string moved = taskId(selected.isEmpty() ? currentItem() : selected.first());
+    const Task* task = m_document->stack().find(moved);
+    if (!task || task->kind == TaskKind::LoopClosure) {
+        event->ignore();
+        return;
+    }
+    // where it lands: a level, and before which of that level's other tasks
+    QTreeWidgetItem* target = itemAt(event->position().toPoint());
+    int level = 0;
+    std::string before; // the task it goes in front of; empty: the end of the level
+    if (!target) {
+        level = levelOf(topLevelItem(topLevelItemCount() - 1)); // the empty level at the bottom
+    } else if (!target->parent()) {
+        level = levelOf(target);
+    } else {
+        level = levelOf(target->parent());
+        if (taskId(target) == moved) {
+            event->ignore();
+            return;
+        }
+        const int row = target->parent()->indexOfChild(target);
+        const bool after = dropIndicatorPosition() != QAbstractItemView::AboveItem;
+        for (int r = after ? row + 1 : row; r < target->parent()->childCount(); ++r) {
+            if (taskId(target->parent()->child(r)) != moved) {
+                before = taskId(target->parent()->child(r));
+                break;
+            }
+        }
+    }
+    if (level == LoopLevel) {
+        event->ignore();
+        return;
+    }
+    // that place as an index into the stack without the moved task
+    std::vector<std::string> order;
+    for (const Task& t : m_document->stack().tasks)
+        if (t.id != moved)
+            order.push_back(t.id);
+    int index = int(order.size());
+    int lastOfLevel = -1;
+    for (int i = 0; i < int(order.size()); ++i) {
+        if (order[i] == before) {
+            index = i;
+            lastOfLevel = -1;
+            break;
+        }
+        if (displayLevel(*m_document->stack().find(order[i])) == level)
+            lastOfLevel = i;
+    }
+    if (before.empty() && lastOfLevel >= 0)
+        index = lastOfLevel + 1;
+    event->setDropAction(Qt::IgnoreAction);
+    event->accept();
+    // rebuild after the drag machinery is done with the items
+    QMetaObject::invokeMethod(this, [this, moved, level, index] { m_document->moveTask(moved, level, index); }, Qt::QueuedConnection);
+}
+
+// ---- task panel ------------------------------------------------------------------------------
+
+TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent), m_tree(new TaskTree(this))
+{
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(2, 2, 2, 2);
+    auto* buttons = new QHBoxLayout;
+    auto* add = new QToolButton(this);
+    add->setText(tr("Add"));
+    add->setToolTip(tr("Add a task on the selected link"));
+    add->setPopupMode(QToolButton::InstantPopup);
+    auto* menu = new QMenu(add);
+    const std::vector<std::pair<QString, TaskKind>> kinds = {
+        {tr("Position"), TaskKind::Position},       {tr("Orientation"), TaskKind::Orientation},
+        {tr("Pose"), TaskKind::Pose},               {tr("Axis alignment"), TaskKind::AxisAlignment},
+        {tr("Centre of mass"), TaskKind::CenterOfMass}, {tr("Joint value"), TaskKind::JointValue},
+        {tr("Rest pose"), TaskKind::Posture},       {tr("Loop closure"), TaskKind::LoopClosure}};
+    for (const auto& [label, kind] : kinds) {
+        const int value = static_cast<int>(kind);
+        menu->addAction(label, this, [this, value] { addTask(value); });
+    }
+    add->setMenu(menu);
+    auto* remove = new QPushButton(tr("Remove"), this);
+    auto* up = new QPushButton(tr("Raise"), this);
+    up->setToolTip(tr("Move the task one level up (more important)"));
+    auto* down = new QPushButton(tr("Lower"), this);
+    down->setToolTip(tr("Move the task one level down (less important)"));
+    connect(remove, &QPushButton::clicked, this, &TaskPanel::removeSelected);
+    connect(up, &QPushButton::clicked, this, [this] { changeSelectedLevel(-1); });
+    connect(down, &QPushButton::clicked, this, [this] { changeSelectedLevel(1); });
+    buttons->addWidget(add);
+    buttons->addWidget(remove);
+    buttons->addWidget(up);
+    buttons->addWidget(down);
+    buttons->addStretch();
+    layout->addLayout(buttons);
+    layout->addWidget(m_tree);
+}
+
+void TaskPanel::setDocument(Document* document)
+{
+    m_document = document;
+    m_tree->setDocument(document);
+}
+
+void TaskPanel::addTask(int kindValue, bool interactive)
+{
+    if (!m_document)
+        return;
+    Document& document = *m_document;
+    const Model& model = document.model();
+    const auto kind = static_cast<TaskKind>(kindValue);
+    const int anchor = document.anchorLink();
+    int link = document.selectedLink() >= 0 ? document.selectedLink() : model.linkCount() - 1;
+    Task task;
+    task.kind = kind;
+    task.base = anchor;
+    task.link = link;
+    const KinematicsData& kinematics = document.kinematics();
+    const Eigen::Isometry3d placement = relativeTransform(model, kinematics, anchor, link);
+    task.targetPosition = placement.translation();
+    task.targetOrientation = Eigen::Quaterniond(placement.linear());
+    task.targetDirection = placement.linear() * task.axisInLink;
+    const QString linkName = QString::fromStdString(model.links[link].name);
+    switch (kind) {
+    case TaskKind::Position:
+    case TaskKind::Orientation:
+    case TaskKind::Pose:
+    case TaskKind::AxisAlignment:
+        task.level = 3;
+        task.id = std::string(toString(kind)) + "_" + model.links[link].name;
+        task.name = QStringLiteral("%1 %2").arg(QString::fromStdString(std::string(toString(kind))), linkName).toStdString();
+        break;
+    case TaskKind::CenterOfMass:
+        task.level = 2;
+        task.link = -1;
+        task.id = "center_of_mass";
+        task.name = "centre of mass";
+        task.linearAxes = AxisSelection::plane(2); // x/y over the support, height free
+        task.linearAxes = AxisSelection{};
+        task.linearAxes.axes = {true, true, false};
+        task.targetPosition = centerOfMass(model, kinematics, anchor);
+        break;
+    case TaskKind::JointValue: {
+        int dof = 0;
+        if (interactive) {
+            QStringList names;
+            for (int d = 0; d < model.dofCount(); ++d)
+                names << QString::fromStdString(model.joints[model.dofJoints[d]].name);
+            bool ok = false;
+            const QString chosen = QInputDialog::getItem(this, tr("Joint value task"), tr("Joint:"), names, 0, false, &ok);
+            if (!ok)
+                return;
+            dof = int(names.indexOf(chosen));
+        }
+        task.link = -1;
+        task.level = 4;
+        task.dof = dof;
+        task.targetValue = document.configuration()[dof];
+        task.id = "joint_" + model.joints[model.dofJoints[dof]].name;
+        task.name = "joint " + model.joints[model.dofJoints[dof]].name;
+        break;
+    }
+    case TaskKind::Posture:
+        task.link = -1;
+        task.level = 9;
+        task.weight = 0.1;
+        task.restPose = document.configuration();
+        task.id = "rest_pose";
+        task.name = "rest pose";
+        break;
+    case TaskKind::LoopClosure: {
+        int other = 0;
+        if (interactive) {
+            QStringList names;
+            for (const Link& l : model.links)
+                names << QString::fromStdString(l.name);
+            bool ok = false;
+            const QString chosen = QInputDialog::getItem(this, tr("Loop closure"), tr("Close %1 with:").arg(linkName), names, 0, false, &ok);
+            if (!ok)
+                return;
+            other = int(names.indexOf(chosen));
+        }
+        task.base = link;
+        task.otherLink = other;
+        task.closureOffset = relativeTransform(model, kinematics, link, other);
+        task.level = 1; // loop closures are always solved first, whatever their level
+        task.id = "loop_" + model.links[link].name;
+        task.name = "loop " + model.links[link].name + " – " + model.links[other].name;
+        break;
+    }
+    }
+    document.addTask(task);
+}
+
+void TaskPanel::removeSelected()
+{
+    if (m_document && !m_document->selectedTask().empty())
+        m_document->removeTask(m_document->selectedTask());
+}
+
+void TaskPanel::changeSelectedLevel(int delta)
+{
+    if (!m_document)
+        return;
+    const Task* task = m_document->stack().find(m_document->selectedTask());
+    if (!task || task->kind == TaskKind::LoopClosure)
+        return;
+    const int level = std::max(1, task->level + delta);
+    const auto& tasks = m_document->stack().tasks;
+    const int index = int(std::find_if(tasks.begin(), tasks.end(), [&](const Task& t) { return t.id == task->id; }) - tasks.begin());
+    m_document->moveTask(task->id, level, index);
+}
+
+} // namespace marionette::editor
