@@ -32,6 +32,7 @@ add_library(marionette_engine STATIC
   src/collision.cpp
   src/convex_hull.cpp
   src/avoidance.cpp
+  src/evaluate.cpp
 )
 target_include_directories(marionette_engine PUBLIC include)
 target_link_libraries(marionette_engine

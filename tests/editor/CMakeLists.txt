@@ -8,3 +8,6 @@ add_dependencies(test_timeline marionette-cli)
 # The editor over the bad-input table: each bad robot or project shows the error, the document stays.
 marionette_add_test(test_editor_bad_input SOURCES test_editor_bad_input.cpp LIBS marionette_editor)
 marionette_add_test(test_robot_setup SOURCES test_robot_setup.cpp dialogs.hpp LIBS marionette_editor)
+# The document core: authored vs evaluated, preview = bake, the pose tool, samples, window locks.
+marionette_add_test(test_document SOURCES test_document.cpp dialogs.hpp LIBS marionette_editor)
+target_compile_definitions(test_document PRIVATE MARIONETTE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
