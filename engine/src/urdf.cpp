@@ -44,11 +44,20 @@ std::string describe(const tinyxml2::XMLElement* element, const std::string& own
 // Parses whitespace-separated numbers; returns a reason when the text is not `count` finite numbers.
 std::string parseNumbers(const char* text, std::size_t count, std::vector<double>* out = nullptr)
 {
-    std::istringstream stream{std::string(text)};
-    stream.imbue(std::locale::classic());
+    // tokens split by hand: an istringstream per attribute costs more than the rest of the check
     std::vector<double> values;
     std::string token;
-    while (stream >> token) {
+    const std::string_view all(text);
+    for (std::size_t at = 0; at < all.size();) {
+        if (std::isspace(static_cast<unsigned char>(all[at]))) {
+            ++at;
+            continue;
+        }
+        std::size_t stop = at;
+        while (stop < all.size() && !std::isspace(static_cast<unsigned char>(all[stop])))
+            ++stop;
+        token.assign(all.substr(at, stop - at));
+        at = stop;
         char* end = nullptr;
         const double value = std::strtod(token.c_str(), &end);
         if (end == token.c_str() || *end != '\0')

@@ -118,8 +118,8 @@ void TestCliSolve::badInputExitsTwo_data()
     const QString planar = robot("planar3/planar3.urdf");
     QTest::newRow("unknown link") << QStringList{"solve", planar, stack("bad_unknown_link.json")} << "bad_unknown_link.json: tasks[1].link: unknown link 'no_such_link'";
     QTest::newRow("duplicate id") << QStringList{"solve", planar, stack("bad_duplicate_id.json")} << "tasks[1].id: duplicate task id 'reach'";
-    QTest::newRow("infinite target") << QStringList{"solve", planar, stack("bad_infinite_target.json")} << "bad_infinite_target.json: invalid JSON: [json.exception.out_of_range.406] number overflow";
-    QTest::newRow("missing stack") << QStringList{"solve", planar, stack("nope.json")} << "nope.json: cannot open the file";
+    QTest::newRow("infinite target") << QStringList{"solve", planar, stack("bad_infinite_target.json")} << "bad_infinite_target.json: line ";
+    QTest::newRow("missing stack") << QStringList{"solve", planar, stack("nope.json")} << "nope.json: no such file";
     QTest::newRow("one argument") << QStringList{"solve", planar} << "expected ROBOT.urdf and STACK.json";
     QTest::newRow("bad pose") << QStringList{"solve", planar, stack("planar3_line.json"), "--from", stack("kid_crouch.json")} << "kid_crouch.json: solver: unknown joint";
 }

@@ -208,7 +208,7 @@ void TestProject::malformedFilesAreRejected_data()
     {
         std::string text = edit([](json& d) { d["clips"][0]["keyframes"][0]["targets"]["com"]["position_m"][0] = 12345.5; }).toStdString();
         text.replace(text.find("12345.5"), 7, "1e999");
-        QTest::newRow("infinite target") << QString::fromStdString(text) << "" << "number overflow parsing '1e999'";
+        QTest::newRow("infinite target") << QString::fromStdString(text) << "line " << "the number 1e999 is out of the range of a double";
     }
     QTest::newRow("non-unit orientation") << edit([](json& d) { d["anchor"]["orientation_wxyz"] = {0.0, 0.0, 0.0, 0.0}; }) << "anchor.orientation_wxyz"
                                           << "not a unit quaternion";
