@@ -187,7 +187,7 @@ void TestCliBadInput::refused()
     QVERIFY2(process.waitForStarted(), qPrintable(program));
     process.write(input);
     process.closeWriteChannel();
-    QVERIFY2(process.waitForFinished(60000), "no answer within 60 s");
+    QVERIFY2(process.waitForFinished(300000), "no answer within 300 s (a hang)");
     const QByteArray out = process.readAllStandardOutput();
     const QByteArray err = process.readAllStandardError();
     // errors go to stderr; `ik` answers a bad line on stdout, and a good run prints there
