@@ -186,7 +186,8 @@ void TestRobotSetup::dialogEditsTheRoles()
     const Model& model = document->model();
     RobotSetupDialog dialog(*document);
     QCOMPARE(dialog.combo("kind")->currentText(), QString("humanoid"));
-    QCOMPARE(dialog.combo("left_hand")->currentText(), QString("LeftHand"));
+    // biped.srdf beside the URDF names the forearm as the left arm's tip
+    QCOMPARE(dialog.combo("left_hand")->currentText(), QString("LeftForeArm"));
     QCOMPARE(dialog.list("feet")->text(), QString("LeftFoot, RightFoot"));
     // the robot is drawn: the picture is not one flat colour
     const QImage picture = dialog.preview();
@@ -197,16 +198,16 @@ void TestRobotSetup::dialogEditsTheRoles()
         for (int x = 0; x < picture.width(); x += 4)
             different += picture.pixel(x, y) != corner ? 1 : 0;
     QVERIFY2(different > 200, qPrintable(QString("%1 pixels differ from the background").arg(different)));
-    // the left hand becomes the forearm: one undo entry
+    // the left hand becomes the hand link: one undo entry
     const int entries = document->undoStack()->count();
-    dialog.combo("left_hand")->setCurrentText("LeftForeArm");
-    dialog.list("tools")->setText("LeftForeArm, RightHand");
+    dialog.combo("left_hand")->setCurrentText("LeftHand");
+    dialog.list("tools")->setText("LeftHand, RightHand");
     QVERIFY(dialog.apply());
     QCOMPARE(document->undoStack()->count(), entries + 1);
-    QCOMPARE(document->stack().find("left_hand")->link, model.findLink("LeftForeArm"));
-    QCOMPARE(model.links[projectRoles(model, document->project())->leftHand].name, std::string("LeftForeArm"));
-    document->undoStack()->undo();
     QCOMPARE(document->stack().find("left_hand")->link, model.findLink("LeftHand"));
+    QCOMPARE(model.links[projectRoles(model, document->project())->leftHand].name, std::string("LeftHand"));
+    document->undoStack()->undo();
+    QCOMPARE(document->stack().find("left_hand")->link, model.findLink("LeftForeArm"));
     // a role naming no link is refused with the reason
     dialog.list("feet")->setText("LeftFoot, NoSuchFoot");
     QVERIFY(!dialog.apply());
