@@ -37,11 +37,12 @@ constexpr const char* usage =
     "marionette-cli render ROBOT.urdf|PROJECT [--package-path DIR]... [--pose JOINT=VALUE ...]\n"
     "                      [--clip NAME --frames A:B] [--camera front|side|top|iso|AZ,EL,DIST]\n"
     "                      [--size WxH] [--turntable N] -o out.png | out-%04d.png\n\n"
-    "Renders the robot headless (OSMesa, no display needed) into PNG files. Joint values are in\n"
+    "Renders the robot headless (OSMesa, no display needed) into PNG or JPEG files. Joint values are in\n"
     "rad (or m for prismatic joints), or in degrees with a 'deg' suffix; joints not given stay at 0.\n"
     "The robot rests on the ground (its lowest point at z = 0). --camera AZ,EL,DIST gives the\n"
     "azimuth and elevation (deg) and the distance (m) from the robot's centre; presets frame the\n"
-    "whole robot. --turntable N renders N frames around the robot into a %d pattern.\n\n"
+    "whole robot. --turntable N renders N frames around the robot into a %d pattern. The file's\n"
+    "extension picks PNG (.png) or JPEG (.jpg, .jpeg).\n\n"
     "With a project, the robot stands where the project's anchor puts it and the pose comes from a\n"
     "clip (--clip, default the first): --frames A:B renders its playback frames A to B (inclusive,\n"
     "at the clip's frame rate; frame F is F / frame_rate_hz seconds of playback), each into the\n"
@@ -113,9 +114,21 @@ std::string frameFile(const std::string& pattern, int frame)
     return buffer;
 }
 
+// The image format an output file's extension names: PNG or JPEG; anything else is refused.
+const char* imageFormatOf(const std::string& pattern)
+{
+    const std::string extension = lower(std::filesystem::path(pattern).extension().string());
+    if (extension == ".png")
+        return "png";
+    if (extension == ".jpg" || extension == ".jpeg")
+        return "jpeg";
+    fail("-o: '" + pattern + "': write .png or .jpg (.jpeg) images");
+}
+
 // Checks an output pattern: one %d-style field at most, and only when there are several frames.
 void checkOutput(const std::string& pattern, int frames)
 {
+    imageFormatOf(pattern);
     const auto percent = pattern.find('%');
     if (frames > 1 && percent == std::string::npos)
         fail("-o: several frames need a numbered file name such as out-%04d.png");
@@ -219,6 +232,7 @@ int render(ArgumentParser& parser)
         Solver solver(model);
         BakeOptions bake;
         bake.rate = clip->frameRate;
+        bake.keepEndVelocities = true; // frame F shows the clip at F / frame rate, ends included
         const auto start = std::chrono::steady_clock::now();
         bake.progress = [&](int done, int total) {
             if (std::chrono::steady_clock::now() - start > std::chrono::seconds(1))
@@ -312,15 +326,16 @@ int render(ArgumentParser& parser)
         return 1;
     }
     const double startAzimuth = scene.camera.azimuth;
+    const char* format = imageFormatOf(*output);
+    const bool turning = !isProject; // a project's frames keep their clip frame numbers, even just one
     for (int frame = 0; frame < frames; ++frame) {
-        const bool turning = poses.size() == 1;
         if (turning)
             scene.camera.azimuth = startAzimuth + 360.0 * frame / frames;
         else
             scene.robots.front().linkInWorld = placements[frame];
         const QImage image = renderer.render(scene, width, height);
         const std::string file = frameFile(*output, turning ? frame : frameNumbers[frame]);
-        QImageWriter writer(QString::fromStdString(file), "png");
+        QImageWriter writer(QString::fromStdString(file), format);
         if (image.isNull() || !writer.write(image))
             fail("-o: cannot write '" + file + "': " + writer.errorString().toStdString());
     }

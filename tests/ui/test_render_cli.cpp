@@ -17,6 +17,8 @@ private slots:
     void projectClipFrames();
     void badInput_data();
     void badInput();
+    void oneProjectFrameKeepsItsNumber();
+    void jpegOutputIsAJpeg();
 
 private:
     struct Run {
@@ -117,6 +119,8 @@ void TestRenderCli::badInput_data()
     QTest::newRow("text file") << QStringList{"/tmp/notes.txt", "-o", "/tmp/x.png"} << "give a robot (.urdf) or a project";
     QTest::newRow("missing robot") << QStringList{"/no/such/robot.urdf", "-o", "/tmp/x.png"} << "robot.urdf";
     QTest::newRow("unknown option") << QStringList{arm, "--colour", "red", "-o", "/tmp/x.png"} << "unknown option";
+    QTest::newRow("unknown image extension") << QStringList{arm, "-o", "/tmp/x.bmp"} << "write .png or .jpg";
+    QTest::newRow("no image extension") << QStringList{wave, "--frames", "1:2", "-o", "/tmp/x-%d"} << "write .png or .jpg";
 }
 
 void TestRenderCli::badInput()
@@ -126,6 +130,30 @@ void TestRenderCli::badInput()
     const Run result = run(arguments);
     QCOMPARE(result.exitCode, 2);
     QVERIFY2(result.errors.contains(message), qPrintable(result.errors));
+}
+
+void TestRenderCli::oneProjectFrameKeepsItsNumber()
+{
+    // a range of one frame is still the clip's frame 135, not a turntable's frame 0
+    QTemporaryDir dir;
+    const QString project = marionette::test::robotsDir() + "/../resources/projects/kid_wave.marionette";
+    const Run result = run({project, "--frames", "135:135", "--size", "64x48", "-o", dir.filePath(QStringLiteral("a-%04d.png"))});
+    QVERIFY2(result.exitCode == 0, qPrintable(result.errors));
+    QVERIFY(QFile::exists(dir.filePath(QStringLiteral("a-0135.png"))));
+    QVERIFY(!QFile::exists(dir.filePath(QStringLiteral("a-0000.png"))));
+}
+
+void TestRenderCli::jpegOutputIsAJpeg()
+{
+    QTemporaryDir dir;
+    const QString out = dir.filePath(QStringLiteral("x.jpg"));
+    const Run result = run({marionette::test::robotsDir() + "/arm6/arm6.urdf", "--size", "64x48", "-o", out});
+    QVERIFY2(result.exitCode == 0, qPrintable(result.errors));
+    QFile file(out);
+    QVERIFY(file.open(QIODevice::ReadOnly));
+    const QByteArray head = file.read(3);
+    QCOMPARE(head, QByteArray("\xFF\xD8\xFF", 3)); // the JPEG start-of-image marker, not PNG's \x89PNG
+    QCOMPARE(QImage(out).size(), QSize(64, 48));
 }
 
 QTEST_GUILESS_MAIN(TestRenderCli)
