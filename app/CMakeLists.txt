@@ -8,6 +8,8 @@ add_executable(marionette-cli
   cli/bake.cpp
   cli/check.cpp
   cli/ik.cpp
+  cli/import.cpp
+  cli/retarget.cpp
 )
 target_include_directories(marionette-cli PRIVATE cli)
 target_link_libraries(marionette-cli PRIVATE marionette_engine nlohmann_json::nlohmann_json)

@@ -5,6 +5,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
+# ROS 2 trajectory YAML written by hand: a real YAML parser, not a line reader
+pkg_check_modules(YAMLCPP REQUIRED IMPORTED_TARGET yaml-cpp)
 
 add_library(marionette_engine STATIC
   src/model.cpp
@@ -23,11 +25,16 @@ add_library(marionette_engine STATIC
   src/feasibility.cpp
   src/trajectory_io.cpp
   src/export.cpp
+  src/import.cpp
+  src/roles.cpp
+  src/bvh.cpp
+  src/mocap.cpp
+  src/retarget.cpp
 )
 target_include_directories(marionette_engine PUBLIC include)
 target_link_libraries(marionette_engine
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 PkgConfig::CONSOLE_BRIDGE)
+  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 PkgConfig::CONSOLE_BRIDGE PkgConfig::YAMLCPP)
 set_target_properties(marionette_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 marionette_warnings(marionette_engine)
 

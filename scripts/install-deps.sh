@@ -8,6 +8,8 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache git
   # engine: linear algebra, URDF, JSON
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev nlohmann-json3-dev
+  # engine: ROS 2 trajectory YAML import
+  libyaml-cpp-dev
   # ui: Qt 6 widgets and OpenGL, meshes, headless GL
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev libgl-dev libassimp-dev
   libosmesa6-dev python3-glad

@@ -15,5 +15,7 @@ int runBake(const Arguments& args);
 int runCheck(const Arguments& args);
 int runIk(const Arguments& args);
 int runRender(const Arguments& args); // needs MARIONETTE_HAVE_RENDER
+int runImport(const Arguments& args);
+int runRetarget(const Arguments& args);
 
 } // namespace marionette::cli

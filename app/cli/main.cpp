@@ -25,6 +25,8 @@ const std::vector<Command>& commands()
         {"bake", "sample a clip of a motion project into a trajectory file", runBake},
         {"check", "check that a motion project's clips are feasible for the robot", runCheck},
         {"ik", "batch pose inverse kinematics for one chain, JSON lines on stdin and stdout", runIk},
+        {"import", "make a motion project from a joint trajectory (CSV, ROS 2 YAML, JSON) or motion capture (BVH)", runImport},
+        {"retarget", "carry a humanoid's motion project over to another humanoid", runRetarget},
 #ifdef MARIONETTE_HAVE_RENDER
         {"render", "render a robot at a pose into PNG files, headless", runRender},
 #endif

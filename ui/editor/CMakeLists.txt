@@ -24,6 +24,8 @@ add_library(marionette_editor STATIC
   src/curves.cpp
   src/exportdialog.cpp
   src/autosave.cpp
+  include/marionette/editor/reusedialogs.hpp
+  src/reusedialogs.cpp
 )
 target_include_directories(marionette_editor PUBLIC include)
 target_link_libraries(marionette_editor

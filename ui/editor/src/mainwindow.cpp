@@ -8,6 +8,7 @@
 #include "marionette/editor/panels.hpp"
 #include "marionette/editor/timeline.hpp"
 #include "marionette/editor/viewport.hpp"
+#include "marionette/editor/reusedialogs.hpp"
 
 #include <marionette/kinematics.hpp>
 
@@ -187,6 +188,17 @@ void MainWindow::createActions()
     m_recentMenu = file->addMenu(tr("Open &Recent"));
     QAction* saveAction = action(file, tr("&Save"), QKeySequence::Save, [this] { save(); });
     action(file, tr("Save &As…"), QKeySequence::SaveAs, [this] { saveAs(); });
+    file->addSeparator();
+    action(file, tr("&Import Motion…"), QKeySequence(), [this] {
+        if (const QString path = importMotionInteractively(this, m_document.get(), m_packagePaths); !path.isEmpty())
+            openFile(path);
+    });
+    action(file, tr("Re&target to Robot…"), QKeySequence(), [this] {
+        if (!m_document)
+            return;
+        if (const QString path = retargetInteractively(this, *m_document, m_packagePaths); !path.isEmpty())
+            openFile(path);
+    });
     file->addSeparator();
     action(file, tr("Package &Paths…"), QKeySequence(), [this] {
         const QString folder = QFileDialog::getExistingDirectory(this, tr("Add a package root for package:// URIs"));

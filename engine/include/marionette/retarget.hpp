@@ -1,0 +1,57 @@
+#pragma once
+// Retargeting: a project made for one robot played by another, in task space. Tasks are mapped by
+// the links' roles (roles.hpp: feet, hands, head, trunk; links of the same name otherwise), their
+// targets carried over as displacements from each robot's zero pose, seen from the task's base
+// (the support for feet, centre of mass and trunk; the trunk for the hands):
+//
+//   target' = target'₀ + scale · (target − target₀)          positions, m
+//   R'      = (R · R₀ᵀ) · R'₀                                orientations, turned as seen from the base
+//
+// with scale = leg length ratio for feet, trunk, head and centre of mass, arm reach ratio for the
+// hands. The centre of mass keeps its place between the feet: its sideways offset is a fraction of
+// the feet's spacing. Every key is re-solved on the new robot from the key before; a target it
+// cannot reach is replaced by what it reaches (the closest pose), and listed.
+
+#include "marionette/model.hpp"
+#include "marionette/project.hpp"
+#include "marionette/result.hpp"
+
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace marionette {
+
+struct UnmetTarget {
+    std::string clip;
+    std::string key;
+    double time = 0.0; // s, clip time
+    std::string task;
+    double residual = 0.0; // m or rad (mixed for poses): how far the closest reachable pose is
+};
+
+struct RetargetReport {
+    std::vector<std::pair<std::string, std::string>> links; // source link → target link, by role or name
+    std::vector<std::pair<std::string, std::string>> tasks; // task id → what became of it
+    std::vector<std::string> dropped;                       // tasks and settings left out, with the reason
+    double sourceLeg = 0.0, targetLeg = 0.0, legScale = 1.0; // m, m, ratio
+    double sourceArm = 0.0, targetArm = 0.0, armScale = 1.0; // m, m, ratio
+    int keys = 0;
+    std::vector<UnmetTarget> unmet;
+};
+
+// The project for the robot at `urdfPath`, to be saved at `projectPath`. `tolerance` (m or rad):
+// a key whose task misses its target by more is listed and its target moved to the reached one.
+// Fails when the source robot's hands or feet have no counterpart on the target. `progress`, when
+// given, is called after each key with (keys done, keys in all); answering false cancels.
+using ReuseProgress = std::function<bool(int done, int total)>;
+Result<Project> retargetProject(const Project& source, const Model& sourceModel, const std::shared_ptr<const Model>& target,
+                                const std::string& urdfPath, const std::string& projectPath, RetargetReport* report = nullptr,
+                                double tolerance = 1e-3, const ReuseProgress& progress = {});
+
+std::string retargetReportText(const RetargetReport& report);
+nlohmann::json retargetReportJson(const RetargetReport& report);
+
+} // namespace marionette
