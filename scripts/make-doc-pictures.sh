@@ -46,18 +46,11 @@ render rhomboid robots/rhomboid/rhomboid.urdf --camera top
 # one frame of a sample motion, solved from its project: the kick at 3.8 s of playback (frame 114
 # at its 30 frames per second)
 render kid-kick resources/projects/kid_kick.marionette --clip kick --frames 114:114 --camera -45,8,1.0
-# a motion carried over to another humanoid (../shared/robots, beside the source folder): the
-# kick's frame 114 on the kid and on Wolfgang-OP
-wolfgang=../shared/robots/wolfgang/wolfgang_description/urdf/robot.urdf
-[ -f "$wolfgang" ] || { echo "make-doc-pictures: $wolfgang is missing (the shared robots)" >&2; exit 1; }
-"$cli" retarget resources/projects/kid_kick.marionette --robot "$wolfgang" -o "$scratch/kick-wolfgang.marionette" >/dev/null 2>&1
-render retarget-kid resources/projects/kid_kick.marionette --clip kick --frames 114:114 --camera -45,8,1.0
-render retarget-wolfgang "$scratch/kick-wolfgang.marionette" --clip kick --frames 114:114 --camera -45,8,1.0
 
 # the editor on its bundled sample project
 "$editor" --screenshot "$out_dir/editor.png" --size 1280x800 resources/projects/kid_wave.marionette >/dev/null
 
-for picture in kid-iso kid-front kid-pose arm7 rhomboid kid-kick retarget-kid retarget-wolfgang editor; do
+for picture in kid-iso kid-front kid-pose arm7 rhomboid kid-kick editor; do
   file="$out_dir/$picture.png"
   [ -s "$file" ] || { echo "make-doc-pictures: $file was not written" >&2; exit 1; }
   echo "$file $(stat -c %s "$file")"
