@@ -10,6 +10,8 @@ add_executable(marionette-cli
   cli/ik.cpp
   cli/setup.cpp
   cli/new.cpp
+  cli/import.cpp
+  cli/retarget.cpp
 )
 # the ik line parser, a library of its own so that the fuzz targets (tests/fuzz) link it too
 add_library(marionette_ik_query STATIC cli/ik_query.cpp)

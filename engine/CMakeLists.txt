@@ -7,6 +7,8 @@ pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
 find_package(fcl 0.7 REQUIRED)   # self-collision distances (libfcl-dev)
 find_package(Qhull REQUIRED)     # convex hulls of collision meshes (libqhull-dev)
+# ROS 2 trajectory YAML written by hand: a real YAML parser, not a line reader
+pkg_check_modules(YAMLCPP REQUIRED IMPORTED_TARGET yaml-cpp)
 
 add_library(marionette_engine STATIC
   src/model.cpp
@@ -33,11 +35,16 @@ add_library(marionette_engine STATIC
   src/convex_hull.cpp
   src/avoidance.cpp
   src/evaluate.cpp
+  src/import.cpp
+  src/roles.cpp
+  src/bvh.cpp
+  src/mocap.cpp
+  src/retarget.cpp
 )
 target_include_directories(marionette_engine PUBLIC include)
 target_link_libraries(marionette_engine
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 PkgConfig::CONSOLE_BRIDGE fcl Qhull::qhull_r)
+  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 PkgConfig::CONSOLE_BRIDGE fcl Qhull::qhull_r PkgConfig::YAMLCPP)
 set_target_properties(marionette_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 marionette_warnings(marionette_engine)
 

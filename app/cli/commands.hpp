@@ -22,5 +22,7 @@ int runRenderProgram(const Arguments& args);
 std::string renderProgramPath();
 int runSetup(const Arguments& args);
 int runNew(const Arguments& args);
+int runImport(const Arguments& args);
+int runRetarget(const Arguments& args);
 
 } // namespace marionette::cli

@@ -28,6 +28,8 @@ const std::vector<Command>& commands()
         {"ik", "batch pose inverse kinematics for one chain, JSON lines on stdin and stdout", runIk},
         {"setup", "classify a robot, find its feet, hands and head, print its default stack", runSetup},
         {"new", "write a motion project for a robot with its automatic setup", runNew},
+        {"import", "make a motion project from a joint trajectory (CSV, ROS 2 YAML, JSON) or motion capture (BVH)", runImport},
+        {"retarget", "carry a humanoid's motion project over to another humanoid", runRetarget},
 #ifdef MARIONETTE_HAVE_RENDER
         {"render", "render a robot at a pose into PNG files, headless", runRenderProgram},
 #endif

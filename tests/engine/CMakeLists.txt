@@ -18,3 +18,6 @@ marionette_add_test(test_project SOURCES test_project.cpp LIBS marionette_engine
 marionette_add_test(test_lenient SOURCES test_lenient.cpp LIBS marionette_engine)
 marionette_add_test(test_setup SOURCES test_setup.cpp LIBS marionette_engine)
 marionette_add_test(test_controller_trajectory SOURCES test_controller_trajectory.cpp LIBS marionette_engine)
+marionette_add_test(test_import SOURCES test_import.cpp LIBS marionette_engine)
+marionette_add_test(test_bvh SOURCES test_bvh.cpp LIBS marionette_engine)
+marionette_add_test(test_retarget SOURCES test_retarget.cpp LIBS marionette_engine)

@@ -37,6 +37,8 @@ add_library(marionette_editor STATIC
   src/robotsetupdialog.cpp
   src/samples.cpp
   src/onionskin.cpp
+  include/marionette/editor/reusedialogs.hpp
+  src/reusedialogs.cpp
 )
 target_include_directories(marionette_editor PUBLIC include)
 target_link_libraries(marionette_editor
