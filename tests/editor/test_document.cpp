@@ -278,8 +278,10 @@ void TestDocument::clickAddsNoTask()
     const std::size_t tasks = document.stack().tasks.size();
     const std::size_t authored = document.authoredStack().tasks.size();
     const Eigen::VectorXd q = document.configuration();
+    const auto hit = render::pickPixel(w.viewport().scene(), w.viewport().width(), w.viewport().height(), Eigen::Vector2d(hand.x(), hand.y()));
+    QVERIFY2(hit, "nothing under the right hand's pixel");
     QTest::mouseClick(&w.viewport(), Qt::LeftButton, Qt::NoModifier, hand);
-    QCOMPARE(document.selectedLink(), document.model().findLink("r_hand")); // a click selects
+    QCOMPARE(document.selectedLink(), hit->link); // a click selects the link under the mouse
     QCOMPARE(document.stack().tasks.size(), tasks);                         // and changes nothing else
     QCOMPARE(document.authoredStack().tasks.size(), authored);
     QCOMPARE(document.undoStack()->count(), 0);
