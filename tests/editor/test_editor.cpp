@@ -255,8 +255,9 @@ void TestEditor::softLimitHoldsDuringDrag()
     const auto from = viewport.project(finger - Eigen::Vector3d(0.3, 0, 0)); // on link3, near the tip
     const auto to = viewport.project(Eigen::Vector3d(-1.0, 2.0, 0.0));
     QVERIFY(from && to);
+    const Eigen::VectorXd before = document.configuration();
     drag(&viewport, from->toPoint(), to->toPoint());
-    QVERIFY(document.stack().tasks.size() >= 1);
+    QVERIFY(document.configuration() != before); // the drag moved the arm (and left no task behind)
     QVERIFY(document.configuration()[dof] <= document.upperLimits()[dof] + 1e-12);
     QVERIFY(document.configuration()[dof] >= document.lowerLimits()[dof] - 1e-12);
 }
