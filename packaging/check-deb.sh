@@ -52,6 +52,10 @@ fi
 depends=$(dpkg-deb -f "$deb" Depends)
 echo "check-deb: Depends: $depends"
 [ -n "$depends" ] || { echo "check-deb: the package declares no dependencies" >&2; exit 1; }
+# the self-collision model's libraries (FCL for distances, qhull for hulls)
+for library in libfcl libqhull-r; do
+  grep -q "$library" <<<"$depends" || { echo "check-deb: the package does not depend on $library" >&2; exit 1; }
+done
 missing=0
 for dependency in $(echo "$depends" | tr ',' '\n' | sed -e 's/(.*)//' -e 's/|.*//' -e 's/ //g'); do
   policy=$(apt-cache policy "$dependency")

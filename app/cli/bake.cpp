@@ -33,11 +33,14 @@ int runBake(const Arguments& args)
                                    "Samples a clip (the project's first unless named) at a fixed rate, re-solving the whole body at\n"
                                    "task-space samples, and writes the joint trajectory in the format the extension names: CSV\n"
                                    "(with a .meta.json sidecar), ROS 2 JointTrajectory YAML, glTF 2.0 (.gltf + .bin, or .glb) or\n"
-                                   "Marionette's JSON trajectory. Prints a summary with the feasibility verdict.");
+                                   "Marionette's JSON trajectory. The trajectory starts and ends at rest (zero velocity and\n"
+                                   "acceleration, eased in and out over at most 0.5 s) unless --keep-end-velocities is given.\n"
+                                   "Prints a summary with the feasibility verdict.");
     parser.addOption("--clip", "the clip to bake, by id or name (default: the first)", "NAME");
     parser.addOption("--rate", "samples per second (default: the project's export rate, usually 100)", "HZ");
     parser.addOption("--from", "first playback time kept, seconds (default: 0); kept frames are timed from 0", "S");
     parser.addOption("--to", "last playback time kept, seconds (default: the clip's end)", "S");
+    parser.addFlag("--keep-end-velocities", "keep the clip's own velocities at its ends (default: start and end at rest)");
     parser.addOption("-o", "the output file; its extension picks the format", "OUT");
     addProjectOptions(parser);
     if (const auto done = parser.parseCommand(args, 1, "one project file"))
@@ -86,6 +89,7 @@ int runBake(const Arguments& args)
     options.rate = *rate;
     options.startTime = *from;
     options.endTime = *to;
+    options.keepEndVelocities = parser.has("--keep-end-velocities");
     options.progress = [&](int done, int total) {
         const auto now = std::chrono::steady_clock::now();
         if (now - start < std::chrono::seconds(1) || (now - lastReport < std::chrono::milliseconds(250) && done < total))

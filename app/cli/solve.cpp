@@ -3,13 +3,20 @@
 #include "arguments.hpp"
 #include "commands.hpp"
 
+#include <marionette/avoidance.hpp>
 #include <marionette/solver.hpp>
 #include <marionette/stack_json.hpp>
 #include <marionette/urdf.hpp>
 
 #include <nlohmann/json.hpp>
 
+#ifdef MARIONETTE_HAVE_RENDER
+#include <marionette/render/meshpoints.hpp>
+#endif
+
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -60,9 +67,18 @@ int runSolve(const Arguments& args)
                           "1 budget exhausted, 2 bad input.");
     parser.addOption("--from", "start configuration, {\"joint name\": value, ...}", "POSE.json");
     parser.addOption("--package-path", "a package root for package:// URIs (repeatable)", "DIR");
+    parser.addFlag("--collisions", "also report the closest pair of links (self-collision model from the URDF's geometry)");
+    parser.addFlag("--avoid", "keep every checked pair of links at least the margin apart, above the stack (implies --collisions)");
+    parser.addOption("--margin", "the avoidance margin, m (default 0.01)", "M");
     parser.addFlag("--json", "print one JSON object instead of text");
     if (const auto done = parser.parseCommand(args, 2, "ROBOT.urdf and STACK.json"))
         return *done;
+    const auto margin = parser.number("--margin", 0.01);
+    if (!margin || !(*margin > 0.0) || *margin >= 0.05) {
+        std::cerr << "marionette-cli solve: " << (margin ? "option '--margin' must lie between 0 and 0.05 m" : parser.error()) << "\n";
+        return 2;
+    }
+    const bool collisions = parser.has("--collisions") || parser.has("--avoid");
     UrdfOptions urdfOptions;
     urdfOptions.packagePaths = parser.values("--package-path");
     const auto loaded = loadUrdfFile(parser.positionals()[0], urdfOptions);
@@ -87,8 +103,30 @@ int runSolve(const Arguments& args)
         seed = *pose;
     }
 
+    // the collision model, and a solver that avoids self-collisions when asked
+    std::shared_ptr<const CollisionModel> collision;
+    if (collisions) {
+        CollisionBuildOptions build;
+#ifdef MARIONETTE_HAVE_RENDER
+        build.readMesh = render::meshPointsReader();
+#endif
+        auto built = buildCollisionModel(*model, build);
+        if (!built) {
+            std::cerr << "marionette-cli solve: " << built.error().message() << "\n";
+            return 2;
+        }
+        for (const Warning& warning : built->warnings)
+            std::cerr << "warning: " << warning.message() << "\n";
+        collision = std::make_shared<const CollisionModel>(std::move(built.value()));
+    }
+    AvoidanceSettings avoidance;
+    avoidance.margin = *margin;
+    avoidance.influence = std::max(avoidance.influence, 2 * *margin);
+    std::optional<AvoidingSolver> avoiding;
     Solver solver(model);
-    const auto solved = solver.solve(document->stack, seed, document->options);
+    if (parser.has("--avoid"))
+        avoiding.emplace(model, collision, avoidance);
+    const auto solved = avoiding ? avoiding->solve(document->stack, seed, document->options) : solver.solve(document->stack, seed, document->options);
     if (!solved) {
         Error error = solved.error();
         error.file = stackPath;
@@ -101,6 +139,15 @@ int runSolve(const Arguments& args)
     // every movable joint, mimics resolved, in file order
     KinematicsData data(*model);
     forwardKinematics(*model, data, result.q);
+    ClosestPair closest;
+    std::string closestName;
+    if (collision) {
+        CollisionData workspace(*collision);
+        KinematicsData scratch(*model);
+        closest = closestPair(*model, *collision, scratch, workspace, result.q, std::numeric_limits<double>::infinity());
+        if (closest.first >= 0)
+            closestName = model->links[closest.first].name + " / " + model->links[closest.second].name;
+    }
     auto kindOf = [&](const std::string& id) -> std::string {
         const Task* task = document->stack.find(id);
         return task ? std::string(toString(task->kind)) : std::string(toString(TaskKind::LoopClosure));
@@ -124,6 +171,12 @@ int runSolve(const Arguments& args)
         json["levels"] = nlohmann::json::array();
         for (const LevelReport& level : result.levels)
             json["levels"].push_back({{"level", level.level}, {"rows", level.rows}, {"rank", level.rank}, {"rank_defect", level.rankDefect}});
+        if (collision)
+            json["self_collision"] = {{"closest_pair", closestName},
+                                      {"distance_m", closest.first >= 0 ? nlohmann::json(closest.distance) : nlohmann::json()},
+                                      {"checked_pairs", collision->enabledPairCount()},
+                                      {"avoidance", parser.has("--avoid")},
+                                      {"margin_m", *margin}};
         json["units"] = {{"length", "m"}, {"angle", "rad"}};
         std::cout << json.dump(2) << "\n";
         return exitCode;
@@ -150,6 +203,13 @@ int runSolve(const Arguments& args)
     for (const LevelReport& level : result.levels)
         std::cout << "  level " << level.level << ": " << level.rows << " rows, rank " << level.rank << ", rank defect " << format(level.rankDefect, 3)
                   << "\n";
+    if (collision) {
+        std::cout << "\nself-collision (" << collision->enabledPairCount() << " checked pairs" << (avoiding ? ", avoided with a margin of " + format(*margin, 3) + " m" : std::string()) << "):\n";
+        if (closest.first >= 0)
+            std::cout << "  closest pair " << closestName << ": " << format(closest.distance, 4) << " m" << (closest.distance <= 0 ? "  IN CONTACT" : "") << "\n";
+        else
+            std::cout << "  no checked pair\n";
+    }
     return exitCode;
 }
 

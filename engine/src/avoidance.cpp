@@ -84,7 +84,7 @@ Result<SolveResult> AvoidingSolver::solve(const TaskStack& stack, const Eigen::V
         double smallest = std::numeric_limits<double>::infinity();
         for (const PairDistance& d : m_distances) {
             smallest = std::min(smallest, d.distance);
-            if (d.distance >= m_settings.margin - kInsideSlack || std::find(constrained.begin(), constrained.end(), d.pair) != constrained.end())
+            if (d.distance >= m_settings.margin - kInsideSlack)
                 continue;
             const CollisionPair& pair = m_collision->pairs[d.pair];
             // the normal from the second link's witness to the first's (penetrating: reversed)
@@ -107,8 +107,14 @@ Result<SolveResult> AvoidingSolver::solve(const TaskStack& stack, const Eigen::V
             const Eigen::Vector3d normalInSecond = secondInRoot.linear().transpose() * normal;
             constraint.linearAxes = AxisSelection::axis(0, frameAlong(normalInSecond));
             constraint.targetPosition = secondInRoot.inverse() * d.pointOnSecond + m_settings.margin * normalInSecond;
-            m_stack.tasks.push_back(std::move(constraint));
-            constrained.push_back(d.pair);
+            // a pair constrained already is still inside: its constraint moves to the new witnesses
+            const auto known = std::find(constrained.begin(), constrained.end(), d.pair);
+            if (known != constrained.end())
+                m_stack.tasks[userTasks + std::size_t(known - constrained.begin())] = std::move(constraint);
+            else {
+                m_stack.tasks.push_back(std::move(constraint));
+                constrained.push_back(d.pair);
+            }
             added = true;
         }
         if (!m_distances.empty()) {

@@ -397,8 +397,11 @@ void pairDistances(const CollisionModel& collision, CollisionData& workspace, do
     auto& objects = workspace.impl().objects;
     fcl::DistanceRequestd request;
     request.enable_nearest_points = true;
-    request.enable_signed_distance = true;
+    // FCL 0.7's signed distance for convex pairs asserts in its libccd path, and its own GJK has
+    // no convex-convex distance: overlapping shapes get their depth from a contact query instead
+    request.enable_signed_distance = false;
     request.gjk_solver_type = fcl::GST_LIBCCD;
+    fcl::CollisionRequestd contactRequest(1, true);
     for (std::size_t p = 0; p < collision.pairs.size(); ++p) {
         const CollisionPair& pair = collision.pairs[p];
         if (!checked(pair.state))
@@ -412,6 +415,18 @@ void pairDistances(const CollisionModel& collision, CollisionData& workspace, do
                     continue;
                 fcl::DistanceResultd result;
                 fcl::distance(&objects[a], &objects[b], request, result);
+                if (result.min_distance <= 0.0) {
+                    // in contact: the negated penetration depth, the contact point on both
+                    fcl::CollisionResultd contact;
+                    fcl::collide(&objects[a], &objects[b], contactRequest, contact);
+                    result.min_distance = 0.0;
+                    if (contact.numContacts() > 0) {
+                        const fcl::Contactd& c = contact.getContact(0);
+                        result.min_distance = -c.penetration_depth;
+                        result.nearest_points[0] = c.pos;
+                        result.nearest_points[1] = c.pos - c.penetration_depth * c.normal;
+                    }
+                }
                 if (result.min_distance < nearest.distance) {
                     nearest.distance = result.min_distance;
                     nearest.pointOnFirst = result.nearest_points[0];

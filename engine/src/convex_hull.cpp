@@ -3,6 +3,7 @@
 
 #include "marionette/collision.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -13,10 +14,15 @@ extern "C" {
 
 namespace marionette {
 
-Result<ConvexPolytope> convexHullOf(const std::vector<Eigen::Vector3d>& points)
+Result<ConvexPolytope> convexHullOf(const std::vector<Eigen::Vector3d>& input)
 {
+    // repeated points (a mesh's vertices shared by faces) once: joggled twins would both stay
+    std::vector<Eigen::Vector3d> points = input;
+    auto less = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3); };
+    std::sort(points.begin(), points.end(), less);
+    points.erase(std::unique(points.begin(), points.end()), points.end());
     if (points.size() < 4)
-        return Error{"", "", "a convex hull needs at least 4 points, got " + std::to_string(points.size())};
+        return Error{"", "", "a convex hull needs at least 4 distinct points, got " + std::to_string(points.size())};
     std::vector<coordT> coordinates;
     coordinates.reserve(points.size() * 3);
     for (const Eigen::Vector3d& p : points)

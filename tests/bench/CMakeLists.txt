@@ -42,3 +42,6 @@ marionette_add_benchmark(bench_wholebody SOURCES bench_wholebody.cpp LIBS marion
 if(TARGET marionette_editor)
   marionette_add_benchmark(bench_playback SOURCES bench_playback.cpp LIBS marionette_editor)
 endif()
+if(TARGET marionette_render)
+  marionette_add_benchmark(bench_collision SOURCES bench_collision.cpp LIBS marionette_render)
+endif()

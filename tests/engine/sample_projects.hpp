@@ -104,6 +104,8 @@ inline void addFeet(Project& project)
 {
     const std::vector<Eigen::Vector2d> sole = {{-0.08, -0.045}, {0.08, -0.045}, {0.08, 0.045}, {-0.08, 0.045}}; // the 0.16 × 0.09 m foot box
     project.contacts = {{"l_sole", sole}, {"r_sole", sole}};
+    // the hip and thigh boxes overlap when the hip bends deeply (a squat): a coarse-geometry pair
+    project.collision.pairs = {{"l_hip", "l_upper_leg", false}, {"r_hip", "r_upper_leg", false}};
 }
 
 inline std::vector<std::string> allTasks(const TaskStack& stack, std::initializer_list<const char*> except = {})
@@ -321,6 +323,58 @@ inline Sample arm7Square(const std::string& robotsDir, const std::string& projec
     Eigen::VectorXd seed = ready;
     for (const auto& [time, target] : keys) {
         clip.keyframes.push_back(solvedKey(solver, project, time, {{"tool", target}}, active, Interpolation::MinimumJerk, seed));
+        seed = clip.keyframes.back().q;
+    }
+    numberKeys(clip);
+    project.clips.push_back(clip);
+    return sample;
+}
+
+// The humanoid on both feet hugging: both hands come round in front of the chest, close to the
+// body without touching it (checked free of self-collisions), hold, and go back (task space).
+struct HugPose {
+    double pitch, roll, elbow; // shoulder pitch and roll, elbow (rad), the same on both sides
+};
+inline constexpr HugPose hugPose{-1.2, -0.08, -2.2};
+
+inline Sample kidHug(const std::string& robotsDir, const std::string& projectPath)
+{
+    const std::string urdf = robotsDir + "/kid/kid.urdf";
+    Sample sample{loadRobot(urdf), {}};
+    const Model& model = *sample.model;
+    Project& project = sample.project = startProject(model, urdf, projectPath, "l_sole");
+    addFeet(project);
+    project.collision.margin = 0.01;
+    const Eigen::VectorXd stance = kidStance(model, 0.25);
+    TaskStack& stack = project.stack.stack;
+    stack.tasks = {poseTask(model, "pin_r_sole", "l_sole", "r_sole", 1), comTask(model, "l_sole", 2),
+                   positionTask(model, "l_hand", "torso", "l_hand", 3), positionTask(model, "r_hand", "torso", "r_hand", 3), postureTask(stance, 4)};
+    captureTargets(model, stack, stance);
+    Task& com = *stack.find("com");
+    com.targetPosition.x() = 0.0;
+    com.targetPosition.y() = -0.05;
+    // both hands' targets from mirrored arm poses, so that each is reachable
+    auto hands = [&](double pitch, double roll, double elbow) {
+        const Eigen::VectorXd q = withJoints(model, stance, {{"l_shoulder_pitch", pitch}, {"l_shoulder_roll", roll}, {"l_elbow", elbow},
+                                                             {"r_shoulder_pitch", pitch}, {"r_shoulder_roll", roll}, {"r_elbow", elbow}});
+        const auto targets = targetsAt(model, stack, q);
+        return std::map<std::string, TaskTarget>{{"l_hand", targets.at("l_hand")}, {"r_hand", targets.at("r_hand")}};
+    };
+    Solver solver(sample.model);
+    Clip clip;
+    clip.id = "hug";
+    clip.name = "hug";
+    clip.duration = 6.0;
+    const auto active = allTasks(stack);
+    const std::vector<std::pair<double, std::map<std::string, TaskTarget>>> keys = {
+        {0.0, hands(0.0, 0.15, -0.4)},
+        {1.5, hands(hugPose.pitch * 0.6, 0.1, hugPose.elbow * 0.6)},
+        {2.5, hands(hugPose.pitch, hugPose.roll, hugPose.elbow)},
+        {3.5, hands(hugPose.pitch, hugPose.roll, hugPose.elbow)},
+        {6.0, hands(0.0, 0.15, -0.4)}};
+    Eigen::VectorXd seed = stance;
+    for (const auto& [time, targets] : keys) {
+        clip.keyframes.push_back(solvedKey(solver, project, time, targets, active, Interpolation::MinimumJerk, seed));
         seed = clip.keyframes.back().q;
     }
     numberKeys(clip);

@@ -5,6 +5,7 @@
 #include "sample_projects.hpp"
 #include "testsupport.hpp"
 
+#include <marionette/collision.hpp>
 #include <marionette/feasibility.hpp>
 #include <marionette/kinematics.hpp>
 #include <marionette/trajectory_io.hpp>
@@ -41,6 +42,8 @@ Builder builder(const QString& name)
         return samples::kidSquat;
     if (name == "kid_kick")
         return samples::kidKick;
+    if (name == "kid_hug")
+        return samples::kidHug;
     return samples::arm7Square;
 }
 
@@ -65,7 +68,7 @@ BakedClip bake(const samples::Sample& sample, const Clip& clip, double rate = 10
 void TestBake::samplesAreFeasible_data()
 {
     QTest::addColumn<QString>("name");
-    for (const char* name : {"kid_wave", "kid_squat", "kid_kick", "arm7_square"})
+    for (const char* name : {"kid_wave", "kid_squat", "kid_kick", "arm7_square", "kid_hug"})
         QTest::newRow(name) << name;
 }
 
@@ -74,9 +77,15 @@ void TestBake::samplesAreFeasible()
     QFETCH(QString, name);
     const samples::Sample sample = build(name);
     const BakedClip baked = bake(sample, sample.project.clips.front());
-    const FeasibilityReport report = checkFeasibility(sample.project, *sample.model, baked);
+    std::vector<Warning> warnings;
+    const auto collision = projectCollisionModel(sample.project, *sample.model, "/tmp/marionette-sample.marionette", {}, warnings); // primitives only: no mesh reader
+    QVERIFY(collision);
+    const FeasibilityReport report = checkFeasibility(sample.project, *sample.model, baked, &collision.value());
     QVERIFY2(report.feasible(), reportToText(report).c_str());
     QVERIFY(report.worstTaskResidual < 1e-3);
+    QVERIFY(report.collisionChecked && report.smallestCollisionDistance > 0);
+    if (name == "kid_hug") // the hands come close to the body
+        QVERIFY2(report.smallestCollisionDistance < 0.03, reportToText(report).c_str());
     if (name.startsWith("kid"))
         QVERIFY(report.balanceChecked && report.smallestSupportDistance > 0.01);
 }

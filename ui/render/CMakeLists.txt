@@ -30,6 +30,7 @@ add_library(marionette_render STATIC
   src/renderer.cpp
   src/osmesacontext.cpp
   src/qtcontext.cpp
+  src/meshpoints.cpp
 )
 target_include_directories(marionette_render PUBLIC include PRIVATE src)
 target_link_libraries(marionette_render

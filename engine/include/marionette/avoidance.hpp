@@ -5,7 +5,8 @@
 // margin, a one-dimensional constraint joins the stack at a new top level (the user's levels
 // move down by one): the pair's witness point on the first link is held the margin away from
 // the witness point on the second along their normal (Kanoun's inequality tasks as an active
-// set). The solve is repeated until no watched pair is inside the margin (at most a few rounds);
+// set). The solve is repeated until no watched pair is inside the margin (at most a few rounds;
+// a pair still inside has its constraint moved to its new witness points);
 // constraints are dropped again at the next call, so a pair moving apart is released.
 //
 // Distances in metres.
@@ -23,7 +24,7 @@ namespace marionette {
 struct AvoidanceSettings {
     double margin = 0.01;    // m
     double influence = 0.05; // m, > margin
-    int maxRounds = 6;       // solves per call at most
+    int maxRounds = 8;       // solves per call at most
 };
 
 struct ClosestPair {

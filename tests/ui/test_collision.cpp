@@ -1,0 +1,362 @@
+// The self-collision model on the bundled humanoid and on every robot of ../shared/robots: it
+// builds from the URDF's geometry (meshes as convex hulls), its zero pose has no checked pair in
+// contact, and FCL's distances agree with a brute-force distance between the placed hulls.
+
+#include "testsupport.hpp"
+
+#include <marionette/collision.hpp>
+#include <marionette/kinematics.hpp>
+#include <marionette/project.hpp>
+#include <marionette/render/meshpoints.hpp>
+#include <marionette/urdf.hpp>
+
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <set>
+
+using namespace marionette;
+
+class TestCollision : public QObject {
+    Q_OBJECT
+
+private slots:
+    void init() { test::failOnUnexpectedWarnings(); }
+    void hullOfPoints();
+    void humanoidPairs();
+    void sharedRobots_data();
+    void sharedRobots();
+    void srdfPairsAreHonoured();
+    void userChoicesAreSavedInTheProject();
+};
+
+namespace {
+
+// ---- brute force: the exact distance between two convex polytopes that do not overlap ----
+
+// Ericson, Real-Time Collision Detection, 5.1.5
+Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c)
+{
+    const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0)
+        return a;
+    const Eigen::Vector3d bp = p - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3)
+        return b;
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0)
+        return a + d1 / (d1 - d3) * ab;
+    const Eigen::Vector3d cp = p - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6)
+        return c;
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0)
+        return a + d2 / (d2 - d6) * ac;
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+        return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+    const double denom = 1 / (va + vb + vc);
+    return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Ericson 5.1.9
+double segmentDistance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2, const Eigen::Vector3d& q2)
+{
+    const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+    const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+    double s = 0, t = 0;
+    if (a <= 1e-18 && e <= 1e-18)
+        return r.norm();
+    if (a <= 1e-18) {
+        t = std::clamp(f / e, 0.0, 1.0);
+    } else {
+        const double c = d1.dot(r);
+        if (e <= 1e-18) {
+            s = std::clamp(-c / a, 0.0, 1.0);
+        } else {
+            const double b = d1.dot(d2), denom = a * e - b * b;
+            s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+            t = (b * s + f) / e;
+            if (t < 0) {
+                t = 0;
+                s = std::clamp(-c / a, 0.0, 1.0);
+            } else if (t > 1) {
+                t = 1;
+                s = std::clamp((b - c) / a, 0.0, 1.0);
+            }
+        }
+    }
+    return ((p1 + d1 * s) - (p2 + d2 * t)).norm();
+}
+
+std::vector<Eigen::Vector3d> placed(const ConvexPolytope& hull, const Eigen::Isometry3d& pose)
+{
+    std::vector<Eigen::Vector3d> points;
+    for (const Eigen::Vector3d& v : hull.vertices)
+        points.push_back(pose * v);
+    return points;
+}
+
+std::set<std::pair<int, int>> edgesOf(const ConvexPolytope& hull)
+{
+    std::set<std::pair<int, int>> edges;
+    for (const auto& [a, b, c] : hull.triangles)
+        for (const auto& [u, v] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}})
+            edges.insert({std::min(u, v), std::max(u, v)});
+    return edges;
+}
+
+// every vertex against every triangle both ways, every edge against every edge
+double bruteForceDistance(const ConvexPolytope& a, const Eigen::Isometry3d& aPose, const ConvexPolytope& b, const Eigen::Isometry3d& bPose)
+{
+    const auto pa = placed(a, aPose), pb = placed(b, bPose);
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [points, other, hull] : {std::tuple{&pa, &pb, &b}, std::tuple{&pb, &pa, &a}})
+        for (const Eigen::Vector3d& p : *points)
+            for (const auto& [i, j, k] : hull->triangles)
+                best = std::min(best, (p - closestOnTriangle(p, (*other)[i], (*other)[j], (*other)[k])).norm());
+    const auto ea = edgesOf(a), eb = edgesOf(b);
+    for (const auto& [i, j] : ea)
+        for (const auto& [k, l] : eb)
+            best = std::min(best, segmentDistance(pa[i], pa[j], pb[k], pb[l]));
+    return best;
+}
+
+Eigen::VectorXd randomConfiguration(const Model& model, std::mt19937& random)
+{
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    Eigen::VectorXd q(model.dofCount());
+    for (int d = 0; d < model.dofCount(); ++d) {
+        const JointLimits& limits = model.joints[model.dofJoints[d]].limits;
+        const double lower = std::isfinite(limits.lower) ? limits.lower : -std::numbers::pi;
+        const double upper = std::isfinite(limits.upper) ? limits.upper : std::numbers::pi;
+        q[d] = lower + unit(random) * (upper - lower);
+    }
+    return q;
+}
+
+std::shared_ptr<const Model> load(const std::string& path)
+{
+    auto loaded = loadUrdfFile(path);
+    if (!loaded)
+        qFatal("%s", loaded.error().message().c_str());
+    return loaded->model;
+}
+
+CollisionModel build(const Model& model, int samples = 3000)
+{
+    CollisionBuildOptions options;
+    options.readMesh = render::meshPointsReader();
+    options.samples = samples;
+    auto built = buildCollisionModel(model, options);
+    if (!built)
+        qFatal("%s", built.error().message().c_str());
+    return std::move(built.value());
+}
+
+QString name(PairState state) { return QString::fromUtf8(toString(state).data(), qsizetype(toString(state).size())); }
+
+int pairOf(const Model& model, const CollisionModel& collision, const char* a, const char* b)
+{
+    const CollisionPair* pair = collision.findPair(model.findLink(a), model.findLink(b));
+    return pair ? int(pair - collision.pairs.data()) : -1;
+}
+
+} // namespace
+
+void TestCollision::hullOfPoints()
+{
+    // a cube's corners with inner and repeated points: 8 vertices, 12 outward triangles
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < 8; ++i)
+        points.emplace_back(i & 1, i & 2 ? 1 : 0, i & 4 ? 1 : 0);
+    points.emplace_back(0.5, 0.5, 0.5);
+    points.emplace_back(1, 1, 1);
+    auto hull = convexHullOf(points);
+    QVERIFY2(hull, hull ? "" : hull.error().message().c_str());
+    QCOMPARE(hull->vertices.size(), std::size_t(8));
+    QCOMPARE(hull->triangles.size(), std::size_t(12));
+    for (const auto& [a, b, c] : hull->triangles) {
+        const Eigen::Vector3d normal = (hull->vertices[b] - hull->vertices[a]).cross(hull->vertices[c] - hull->vertices[a]);
+        QVERIFY(normal.dot(hull->vertices[a] - Eigen::Vector3d(0.5, 0.5, 0.5)) > 0);
+    }
+    QVERIFY(!convexHullOf({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}));
+}
+
+void TestCollision::humanoidPairs()
+{
+    const auto model = load(test::robotPath("kid/kid.urdf"));
+    const CollisionModel collision = build(*model);
+    QVERIFY(collision.warnings.empty());
+    // one shape per <collision> element
+    QCOMPARE(int(collision.shapes.size()), 21);
+    // parent and child are never checked; a hand against the torso and a hand against the other
+    // hand are (random poses bring them together)
+    QCOMPARE(name(collision.pairs[pairOf(*model, collision, "torso", "l_shoulder")].state), name(PairState::Adjacent));
+    QCOMPARE(name(collision.pairs[pairOf(*model, collision, "l_upper_arm", "l_lower_arm")].state), name(PairState::Adjacent));
+    QCOMPARE(name(collision.pairs[pairOf(*model, collision, "r_lower_arm", "torso")].state), name(PairState::Enabled));
+    QCOMPARE(name(collision.pairs[pairOf(*model, collision, "l_hand", "r_hand")].state), name(PairState::Enabled));
+    QVERIFY(collision.enabledPairCount() > 20);
+    // the zero pose and a pose with the right forearm across the torso
+    KinematicsData data(*model);
+    CollisionData workspace(collision);
+    std::vector<PairDistance> distances;
+    forwardKinematics(*model, data, Eigen::VectorXd::Zero(model->dofCount()));
+    placeShapes(collision, data, workspace);
+    pairDistances(collision, workspace, 1.0, distances);
+    QVERIFY(!distances.empty());
+    for (const PairDistance& d : distances)
+        QVERIFY2(d.distance > 0, qPrintable(QString::fromStdString(model->links[collision.pairs[d.pair].first].name + " / " +
+                                                                   model->links[collision.pairs[d.pair].second].name)));
+    Eigen::VectorXd across = Eigen::VectorXd::Zero(model->dofCount());
+    across[model->findDof("r_shoulder_pitch")] = -1.3;
+    across[model->findDof("r_shoulder_roll")] = -0.2;
+    across[model->findDof("r_elbow")] = -2.2;
+    forwardKinematics(*model, data, across);
+    placeShapes(collision, data, workspace);
+    pairDistances(collision, workspace, 1.0, distances);
+    double torso = std::numeric_limits<double>::infinity();
+    for (const PairDistance& d : distances) {
+        const CollisionPair& pair = collision.pairs[d.pair];
+        if (pair.first == model->findLink("torso") && model->links[pair.second].name.rfind("r_", 0) == 0)
+            torso = std::min(torso, d.distance);
+        // the witness points are the distance apart (FCL gives them in the root frame)
+        if (d.distance > 0)
+            QVERIFY(std::abs((d.pointOnFirst - d.pointOnSecond).norm() - d.distance) < 1e-6);
+    }
+    QVERIFY2(torso < 0.02, qPrintable(QString::number(torso)));
+}
+
+void TestCollision::sharedRobots_data()
+{
+    QTest::addColumn<QString>("urdf");
+    QTest::newRow("wolfgang") << "wolfgang/wolfgang_description/urdf/robot.urdf";
+    QTest::newRow("icub") << "icub/example-robot-data/robots/icub_description/robots/icub.urdf";
+    QTest::newRow("ur5") << "ur5/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf";
+    QTest::newRow("panda") << "panda/example-robot-data/robots/panda_description/urdf/panda.urdf";
+    QTest::newRow("solo12") << "solo12/example-robot-data/robots/solo_description/robots/solo12.urdf";
+}
+
+void TestCollision::sharedRobots()
+{
+    QFETCH(QString, urdf);
+    if (!test::haveSharedRobots()) {
+        if (qgetenv("CI") == "true")
+            QFAIL(qPrintable("the shared robots are missing: " + test::sharedRobotsDir()));
+        QSKIP("../shared/robots is absent");
+    }
+    const std::string path = test::sharedRobotPath(urdf);
+    auto loaded = loadUrdfFile(path); // package roots: the URDF folder's ancestors
+    QVERIFY2(loaded, loaded ? "" : loaded.error().message().c_str());
+    const Model& model = *loaded->model;
+    const CollisionModel collision = build(model);
+    QVERIFY2(collision.warnings.empty(), collision.warnings.empty() ? "" : collision.warnings.front().message().c_str());
+    QVERIFY(!collision.shapes.empty());
+    QVERIFY(collision.enabledPairCount() > 0);
+
+    // the zero pose: no checked pair in contact
+    KinematicsData data(model);
+    CollisionData workspace(collision);
+    std::vector<PairDistance> distances;
+    forwardKinematics(model, data, Eigen::VectorXd::Zero(model.dofCount()));
+    placeShapes(collision, data, workspace);
+    pairDistances(collision, workspace, 0.0, distances);
+    for (const PairDistance& d : distances)
+        QVERIFY2(d.distance > 0, qPrintable(QString::fromStdString(model.links[collision.pairs[d.pair].first].name + " / " +
+                                                                   model.links[collision.pairs[d.pair].second].name)));
+
+    // 1000 random configurations: the closest apart pair's FCL distance against brute force
+    std::mt19937 random(7);
+    int compared = 0;
+    double worst = 0.0;
+    for (int s = 0; s < 1000; ++s) {
+        forwardKinematics(model, data, randomConfiguration(model, random));
+        placeShapes(collision, data, workspace);
+        pairDistances(collision, workspace, std::numeric_limits<double>::infinity(), distances);
+        const PairDistance* nearest = nullptr;
+        for (const PairDistance& d : distances)
+            if (d.distance > 1e-4 && (!nearest || d.distance < nearest->distance))
+                nearest = &d;
+        if (!nearest)
+            continue;
+        const CollisionPair& pair = collision.pairs[nearest->pair];
+        double brute = std::numeric_limits<double>::infinity();
+        for (const int a : collision.linkShapes[pair.first])
+            for (const int b : collision.linkShapes[pair.second])
+                brute = std::min(brute, bruteForceDistance(collision.shapes[a].hull, data.linkInRoot[pair.first], collision.shapes[b].hull,
+                                                           data.linkInRoot[pair.second]));
+        worst = std::max(worst, std::abs(brute - nearest->distance));
+        QVERIFY2(std::abs(brute - nearest->distance) < 1e-3,
+                 qPrintable(QString("configuration %1, %2 / %3: FCL %4 m, brute force %5 m")
+                                .arg(s)
+                                .arg(QString::fromStdString(model.links[pair.first].name), QString::fromStdString(model.links[pair.second].name))
+                                .arg(nearest->distance)
+                                .arg(brute)));
+        ++compared;
+    }
+    QVERIFY2(compared > 500, qPrintable(QString::number(compared)));
+    qInfo("%d configurations compared, worst difference %.3g m", compared, worst);
+}
+
+void TestCollision::srdfPairsAreHonoured()
+{
+    QTemporaryDir dir;
+    const QString srdf = dir.filePath(QStringLiteral("kid.srdf"));
+    {
+        std::ofstream out(srdf.toStdString());
+        out << "<?xml version=\"1.0\"?>\n<robot name=\"kid\">\n  <disable_collisions link1=\"l_hand\" link2=\"r_hand\" reason=\"Never\"/>\n</robot>\n";
+    }
+    auto pairs = readSrdfDisabledPairs(srdf.toStdString());
+    QVERIFY(pairs);
+    QCOMPARE(pairs->size(), std::size_t(1));
+    const auto model = load(test::robotPath("kid/kid.urdf"));
+    CollisionBuildOptions options;
+    options.samples = 500;
+    options.srdfDisabled = pairs.value();
+    auto built = buildCollisionModel(*model, options);
+    QVERIFY(built);
+    QCOMPARE(name(built->pairs[pairOf(*model, *built, "l_hand", "r_hand")].state), name(PairState::Srdf));
+    // a broken SRDF names the file and the line
+    {
+        std::ofstream out(srdf.toStdString());
+        out << "<robot>\n  <disable_collisions link1=\"a\"/>\n</robot>\n";
+    }
+    auto broken = readSrdfDisabledPairs(srdf.toStdString());
+    QVERIFY(!broken);
+    QVERIFY(broken.error().message().find("kid.srdf: line 2") != std::string::npos);
+}
+
+void TestCollision::userChoicesAreSavedInTheProject()
+{
+    const auto model = load(test::robotPath("kid/kid.urdf"));
+    Project project;
+    project.robot.path = test::robotPath("kid/kid.urdf");
+    project.anchorLink = "l_sole";
+    project.collision.pairs.push_back({"l_hand", "r_hand", false});
+    project.collision.pairs.push_back({"torso", "l_shoulder", true});
+    project.collision.margin = 0.02;
+    QTemporaryDir dir;
+    const std::string path = dir.filePath(QStringLiteral("p.marionette")).toStdString();
+    QVERIFY(!saveProject(path, *model, project));
+    auto loaded = loadProject(path);
+    QVERIFY2(loaded, loaded ? "" : loaded.error().message().c_str());
+    QCOMPARE(loaded->project.collision.margin, 0.02);
+    QCOMPARE(loaded->project.collision.pairs.size(), std::size_t(2));
+    std::vector<Warning> warnings;
+    CollisionBuildOptions options;
+    options.samples = 200;
+    auto collision = projectCollisionModel(loaded->project, *loaded->model, path, options, warnings);
+    QVERIFY(collision);
+    QVERIFY(warnings.empty());
+    QCOMPARE(name(collision->pairs[pairOf(*model, *collision, "l_hand", "r_hand")].state), name(PairState::UserDisabled));
+    QCOMPARE(name(collision->pairs[pairOf(*model, *collision, "torso", "l_shoulder")].state), name(PairState::UserEnabled));
+}
+
+QTEST_GUILESS_MAIN(TestCollision)
+#include "test_collision.moc"
