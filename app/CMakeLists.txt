@@ -20,6 +20,11 @@ target_link_libraries(marionette_ik_query PUBLIC marionette_engine nlohmann_json
 marionette_warnings(marionette_ik_query)
 target_include_directories(marionette-cli PRIVATE cli)
 target_link_libraries(marionette-cli PRIVATE marionette_engine marionette_ik_query nlohmann_json::nlohmann_json)
+# collision meshes for check and solve: assimp only (no Qt, no OSMesa); absent without ui/
+if(TARGET marionette_meshes)
+  target_link_libraries(marionette-cli PRIVATE marionette_meshes)
+  target_compile_definitions(marionette-cli PRIVATE MARIONETTE_HAVE_MESHES)
+endif()
 target_compile_definitions(marionette-cli PRIVATE MARIONETTE_VERSION="${MARIONETTE_VERSION}")
 marionette_warnings(marionette-cli)
 # render needs the renderer (ui/), absent when MARIONETTE_BUILD_UI is off. It is a program of

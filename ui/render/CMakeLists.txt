@@ -20,10 +20,20 @@ target_include_directories(marionette_glad SYSTEM PUBLIC "${glad_dir}/include")
 set_target_properties(marionette_glad PROPERTIES POSITION_INDEPENDENT_CODE ON C_STANDARD 11)
 # generated code: compiled with the compiler's default warnings, never with -Werror
 
-add_library(marionette_render STATIC
-  src/camera.cpp
+# mesh files to CPU meshes and vertex positions: assimp and no Qt, so that marionette-cli's
+# collision model reads meshes without loading Qt or OSMesa
+add_library(marionette_meshes STATIC
   src/meshcache.cpp
   src/stl.cpp
+  src/meshpoints.cpp
+)
+target_include_directories(marionette_meshes PUBLIC include PRIVATE src)
+target_link_libraries(marionette_meshes PUBLIC marionette_engine PRIVATE assimp::assimp)
+set_target_properties(marionette_meshes PROPERTIES POSITION_INDEPENDENT_CODE ON)
+marionette_warnings(marionette_meshes)
+
+add_library(marionette_render STATIC
+  src/camera.cpp
   src/primitives.cpp
   src/robotvisuals.cpp
   src/picking.cpp
@@ -33,7 +43,7 @@ add_library(marionette_render STATIC
 )
 target_include_directories(marionette_render PUBLIC include PRIVATE src)
 target_link_libraries(marionette_render
-  PUBLIC marionette_engine Qt6::Gui
+  PUBLIC marionette_engine marionette_meshes Qt6::Gui
   PRIVATE marionette_glad assimp::assimp PkgConfig::OSMESA Threads::Threads)
 set_target_properties(marionette_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 marionette_warnings(marionette_render)
