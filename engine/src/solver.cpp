@@ -4,31 +4,43 @@
 //   for each level, loop closures first:
 //     recompute the Jacobians of this level and of all levels above at the current q;
 //     N = I − Ĵᵀ(ĴĴᵀ + εI)⁻¹Ĵ from the stacked Jacobian Ĵ of all levels above (eq. 5.10);
-//     Δq = N³ (J N)† e (eq. 5.6, 5.7, 5.9), (J N)† through the SVD of J N (eq. 3.24) with
-//       Levenberg–Marquardt damping per singular direction, λᵢ = ½ (uᵢᵀe)² + λ₀ (Sugihara 2011,
-//       applied direction by direction): a step never exceeds 1/√2 along any direction and an
-//       unreachable component damps itself without slowing the reachable ones; a level with more
-//       rows than the nullspace has dimensions (the rest pose) takes that SVD in an orthonormal
-//       basis F of the nullspace, J N = (J F) Fᵀ, unless the levels above are nearly singular;
+//     Δq = N³ (J N)† e (eq. 5.6, 5.7, 5.9), (J N)† through the SVD J N = U Σ Vᵀ (eq. 3.24; Eigen's
+//       one-sided Jacobi SVD after a pivoting QR, never the eigendecomposition of (J N)(J N)ᵀ,
+//       which squares the condition number) with Levenberg–Marquardt damping per singular
+//       direction, λᵢ = ½ (uᵢᵀe)² + λ₀ (Sugihara 2011, applied direction by direction): a step
+//       never exceeds 1/√2 along any direction and an unreachable component damps itself without
+//       slowing the reachable ones; a level with more rows than the nullspace has dimensions
+//       (the rest pose) takes that SVD in an orthonormal basis F of the nullspace,
+//       J N = (J F) Fᵀ, unless the levels above are nearly singular; the N³ keeps the step out of
+//       the levels above where N is far from idempotent (near their singularities);
 //     joints that would leave their limits are moved onto the limit and locked for the rest of
 //       the level; the level is re-solved with the free joints, which also take over the error
 //       the clamped joints leave behind, in this level and in the levels above (listing 7.2);
 //     step-size control: the step (halved when needed) is accepted only if no level above grows
 //       by more than 1e-10 over its value after its own step and either this level's residual
 //       falls by a fraction of what its linear model promises (Armijo) or a level above at least
-//       halved its residual (lexicographic acceptance); when the second-order drift of a large
-//       step breaks the levels above, a stacked Gauss–Newton step of those levels is applied at
-//       the trial point first (restoration);
+//       halved its residual (lexicographic acceptance, after Kanoun, Lamiraux & Wieber 2011);
+//       when the second-order drift of a large step breaks the levels above, a stacked
+//       Gauss–Newton step of those levels is applied at the trial point first (restoration);
 //     a level converging linearly (a non-zero residual on a curved nullspace) is first offered
 //       the extrapolated step α = 1 / (1 − ρ), ρ the signed ratio of its last two steps.
-// Stops when every task is within tolerance, when no level's extrapolated distance to its optimum
-// exceeds half the tolerance (closest reachable, or limited by joint limits when joints were
-// clamped), or at the iteration or time budget.
+// Stops when every task is within tolerance, or at the iteration or time budget, or when no
+// level's extrapolated distance to its optimum exceeds half the tolerance (closest reachable, or
+// limited by joint limits when joints were clamped). Before that last stop, a level that still
+// has an error and whose J N has lost rank (fewer independent directions than its rows and the
+// joints the levels above leave free: a stretched arm) may sit on a saddle where its gradient
+// vanishes; it is nudged once per solve by 0.05 rad along a fixed direction projected into the
+// nullspace of the levels above and off the directions it sees, both ways, restored onto the
+// levels above, and the nudge is kept (and the solve goes on) when the level falls by more than
+// a relative 1e-9 — a deterministic restart confined to what the first-order model cannot see.
+//
+// Not solved: whole-body stacks whose target is out of reach may still spend the budget while
+// the rest pose keeps moving (measured by tests/bench/bench_reach; docs/developer-guide.md).
 
 #include "marionette/solver.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <Eigen/QR>
 #include <algorithm>
 #include <cassert>
@@ -57,7 +69,11 @@ constexpr double kPrioritySlack = 1e-10;    // growth a lower level may cause in
 constexpr int kHalvings = 10;               // step-size control: α down to 2⁻¹⁰
 constexpr int kRestorationSweeps = 2;
 constexpr double kNoiseFloor = 1e-12;       // a residual this small is rounding: no step is tried
-constexpr double kGramRounding = 1e-13;     // σ² this far below the largest is rounding of the Gram matrix
+
+// one-sided Jacobi SVD after a column-pivoting Householder QR (the R factor is square): accurate
+// to rounding in every singular value, where the eigendecomposition of (J N)(J N)ᵀ squares the
+// condition number
+using Svd = Eigen::JacobiSVD<Eigen::MatrixXd>;
 
 
 Error taskError(const Task& task, const std::string& reason)
@@ -167,18 +183,19 @@ struct Solver::Workspace {
         double predicted = 0.0; // task-space motion the last computed step promises
         Eigen::VectorXd lastStep; // the level's step in the previous iteration
         bool analysed = false;
-        Eigen::MatrixXd gram, jkct, gbt, a, h;
+        bool escaped = false;     // the singular-seed escape was tried in this solve
+        Eigen::MatrixXd gram, jkct, gbt, a;
         Eigen::LLT<Eigen::MatrixXd> llt;
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
+        Svd svd; // of J N (r × n)
         Eigen::VectorXd eprime, y, z, u, comp, compSolved, tmp;
         // the free subspace, used when it has fewer dimensions than the level has rows
         int nullity = 0;              // n − m when the level is solved in the nullspace basis, else 0
+        bool reducedLast = false;     // the last step was taken in the nullspace basis
         Eigen::HouseholderQR<Eigen::MatrixXd> qr; // Ĵᵀ = Q R; Q's last `nullity` columns span the nullspace
         Eigen::MatrixXd linv;         // L⁻¹ of ĴĴᵀ + εI = L Lᵀ: bounds the damped projector's residue
         Eigen::MatrixXd basis;        // F (n × nullity): orthonormal basis of the nullspace of Ĵ
         Eigen::MatrixXd af;           // J F (r × nullity)
-        Eigen::MatrixXd hf;           // (J F)ᵀ J F (nullity × nullity)
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigFree;
+        Svd svdFree; // of J F
         Eigen::VectorXd tf, cf, work; // nullity
 
         void allocate(int m, int r, int n)
@@ -188,8 +205,7 @@ struct Solver::Workspace {
             jkct.resize(r, m);
             gbt.resize(m, r);
             a.resize(r, n);
-            h.resize(r, r);
-            eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(r);
+            svd = Svd(r, n, Eigen::ComputeThinU | Eigen::ComputeThinV);
             for (auto* vec : {&eprime, &y, &z, &u})
                 vec->resize(r);
             for (auto* vec : {&comp, &compSolved, &tmp})
@@ -201,8 +217,7 @@ struct Solver::Workspace {
                 linv.resize(m, m);
                 basis.resize(n, nullity);
                 af.resize(r, nullity);
-                hf.resize(nullity, nullity);
-                eigFree = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(nullity);
+                svdFree = Svd(r, nullity, Eigen::ComputeThinU | Eigen::ComputeThinV);
                 for (auto* vec : {&tf, &cf, &work})
                     vec->resize(nullity);
             }
@@ -226,6 +241,9 @@ struct Solver::Workspace {
     bool levelStep(int k, const Eigen::VectorXd& config, Eigen::VectorXd& step);
     bool freeSubspace(Group& g, const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& jk);
     bool higherLevelsWorse(int k) const;
+    bool levelHasError(int k, double tolerance) const;
+    bool rankDeficient(int k) const;
+    bool escape(const Model& model, int k, int lastGroup);
     bool higherLevelImproved(int k) const;
     void restore(const Model& model, int k, int lastGroup);
     void clampInto(Eigen::VectorXd& config) const { config = config.cwiseMax(lower).cwiseMin(upper); }
@@ -269,6 +287,86 @@ bool Solver::Workspace::higherLevelsWorse(int k) const
         if (groups[j].residual > groups[j].ref + kPrioritySlack)
             return true;
     return false;
+}
+
+bool Solver::Workspace::levelHasError(int k, double tolerance) const
+{
+    for (const Item& item : items)
+        if (item.group == k && item.residual > tolerance)
+            return true;
+    return false;
+}
+
+// Whether level k's J N, at its last step, has fewer independent directions than both its rows
+// and the joints the levels above leave free.
+bool Solver::Workspace::rankDeficient(int k) const
+{
+    int free = 0;
+    for (int i = 0; i < n; ++i)
+        free += scaleBase[i] != 0.0 ? 1 : 0;
+    for (int j = 0; j < k; ++j)
+        free -= groups[j].rank;
+    return groups[k].rank < std::min(groups[k].rows, free);
+}
+
+// Escape from a singular stall of level k: the fixed direction s (sᵢ = cos(1 + 2.3 i)) projected
+// into the nullspace of the levels above (N³, eq. 5.9) and off the directions level k sees
+// (σ² > λ₀), scaled to 0.05 rad (or m) at most, tried both ways; each trial is restored onto the
+// levels above and kept when none of them is worse and level k falls by more than a relative
+// 1e-9. Needs levelStep(k) at the current q.
+bool Solver::Workspace::escape(const Model& model, int k, int lastGroup)
+{
+    Group& g = groups[k];
+    const int m = g.row0;
+    for (int i = 0; i < n; ++i)
+        v[i] = scaleCur[i] != 0.0 ? std::cos(1.0 + 2.3 * i) : 0.0;
+    const auto c = js.topRows(m);
+    if (m > 0)
+        for (int power = 0; power < 3; ++power) {
+            g.tmp.noalias() = c * v;
+            g.compSolved = g.llt.solve(g.tmp);
+            v.noalias() -= c.transpose() * g.compSolved;
+        }
+    // off the directions the level sees: the right singular vectors with σ² > λ₀
+    const bool reduced = g.reducedLast;
+    if (reduced) {
+        g.work.noalias() = g.basis.transpose() * v;
+        for (int i = 0; i < g.nullity; ++i) {
+            const double s = g.svdFree.singularValues()[i];
+            if (s * s > kBaseDamping)
+                g.work -= g.svdFree.matrixV().col(i) * g.svdFree.matrixV().col(i).dot(g.work);
+        }
+        v.noalias() = g.basis * g.work;
+    } else {
+        const auto& sv = g.svd.singularValues();
+        for (Eigen::Index i = 0; i < sv.size(); ++i)
+            if (sv[i] * sv[i] > kBaseDamping)
+                v -= g.svd.matrixV().col(i) * g.svd.matrixV().col(i).dot(v);
+    }
+    x = scaleCur.cwiseProduct(v);
+    const double size = x.lpNorm<Eigen::Infinity>();
+    if (!(size > 1e-12))
+        return false;
+    x *= 0.05 / size;
+    const double before = g.residual;
+    double best = before * (1.0 - 1e-9);
+    bool found = false;
+    for (const double sign : {1.0, -1.0}) {
+        qTrial = q + sign * x;
+        clampInto(qTrial);
+        evaluate(model, qTrial, lastGroup);
+        if (k > 0)
+            restore(model, k, lastGroup);
+        if (!higherLevelsWorse(k) && g.residual < best) {
+            best = g.residual;
+            dqRestore = qTrial;
+            found = true;
+        }
+    }
+    if (found)
+        q = dqRestore;
+    evaluate(model, q, lastGroup);
+    return found;
 }
 
 // Whether the restoration took a level above k well past its own step (at least halving its
@@ -331,6 +429,33 @@ bool Solver::Workspace::freeSubspace(Group& g, const Eigen::Ref<const Eigen::Mat
     return true;
 }
 
+// The damped least-squares step in the singular basis of J N (eq. 3.24): zᵢ = σᵢ yᵢ / (σᵢ² + λᵢ)
+// with yᵢ = uᵢᵀe and λᵢ = ½ yᵢ² + λ₀ (Levenberg–Marquardt damping per singular direction, after
+// Sugihara 2011: a step never exceeds 1/√2 along any direction and an unreachable component
+// damps itself). Also the level's rank, the trace of its damped range projector (section 3.4) and
+// the task-space motion ‖J N Δx‖² the step promises (zero exactly at a stationary point).
+namespace {
+
+template <typename Sigma, typename In, typename Out, typename Group>
+void dampedStep(const Sigma& sigma, const In& y, Out&& z, Group& g)
+{
+    const double largest = sigma.size() > 0 ? sigma[0] : 0.0;
+    for (Eigen::Index i = 0; i < sigma.size(); ++i) {
+        const double s = sigma[i];
+        z[i] = 0.0;
+        if (!(s > 1e-14 * largest))
+            continue; // a direction J does not see: the step along it is 0
+        const double sigma2 = s * s;
+        const double lambda = 0.5 * y[i] * y[i] + kBaseDamping;
+        z[i] = s * y[i] / (sigma2 + lambda);
+        g.trace += sigma2 / (sigma2 + lambda);
+        g.rank += sigma2 > kBaseDamping ? 1 : 0;
+        g.predicted += sigma2 * z[i] * z[i];
+    }
+}
+
+} // namespace
+
 // The step of level k at `config` (errors and Jacobians of the levels 0..k evaluated there), in
 // the nullspace of the levels above, inside the joint limits. Returns whether joints were clamped.
 bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::VectorXd& step)
@@ -357,6 +482,7 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
             g.gram.diagonal().array() += kNullspaceDamping;
             g.llt.compute(g.gram);
             reduced = g.nullity > 0 && freeSubspace(g, c, jk);
+            g.reducedLast = reduced;
             if (!reduced) {
                 // J N = J − (J Ĵᵀ)(ĴĴᵀ + εI)⁻¹ Ĵ
                 g.jkct.noalias() = jk * c.transpose();
@@ -379,50 +505,22 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
         g.rank = 0;
         g.predicted = 0.0;
         if (reduced) {
-            // eq. 3.24 in the free subspace: J N = (J F) Fᵀ, its SVD from (J F)ᵀ(J F) = V Σ² Vᵀ
+            // eq. 3.24 in the free subspace: J N = (J F) Fᵀ, and J F = U Σ Vᵀ
             g.af.noalias() = jk * g.basis;
-            g.hf.noalias() = g.af.transpose() * g.af;
-            g.eigFree.compute(g.hf);
-            const auto& vf = g.eigFree.eigenvectors();
-            const auto& s2 = g.eigFree.eigenvalues();
-            g.cf.noalias() = g.af.transpose() * g.eprime;
-            g.tf.noalias() = vf.transpose() * g.cf; // σᵢ (uᵢᵀe): defined without dividing by σᵢ
-            const double floor = kGramRounding * std::max(s2[g.nullity - 1], 0.0);
-            for (int i = 0; i < g.nullity; ++i) {
-                const double sigma2 = std::max(s2[i], 0.0);
-                g.cf[i] = 0.0;
-                if (sigma2 <= floor)
-                    continue; // a direction J does not see: uᵢ is undefined and the step along it 0
-                // Levenberg–Marquardt damping per singular direction (Sugihara 2011)
-                const double lambda = 0.5 * g.tf[i] * g.tf[i] / sigma2 + kBaseDamping;
-                g.cf[i] = g.tf[i] / (sigma2 + lambda); // σᵢ zᵢ, the step along vᵢ
-                g.trace += sigma2 / (sigma2 + lambda); // section 3.4: trace of the damped range projector
-                g.rank += sigma2 > kBaseDamping ? 1 : 0;
-                g.predicted += sigma2 * g.cf[i] * g.cf[i];
-            }
-            g.predicted = std::sqrt(g.predicted); // ‖J N Δx‖: the task-space motion this step promises
-            g.work.noalias() = vf * g.cf;
+            g.svdFree.compute(g.af);
+            g.tf.noalias() = g.svdFree.matrixU().transpose() * g.eprime; // uᵢᵀe
+            dampedStep(g.svdFree.singularValues(), g.tf, g.cf, g);
+            g.work.noalias() = g.svdFree.matrixV() * g.cf;
             v.noalias() = g.basis * g.work;
         } else {
-            // eq. 3.24: (J N)† = V Σ† Uᵀ with the SVD read from (J N)(J N)ᵀ = U Σ² Uᵀ
-            g.h.noalias() = g.a * g.a.transpose();
-            g.eig.compute(g.h);
-            const auto& u = g.eig.eigenvectors();
-            const auto& s2 = g.eig.eigenvalues();
-            g.y.noalias() = u.transpose() * g.eprime;
-            for (int i = 0; i < r; ++i) {
-                const double sigma2 = std::max(s2[i], 0.0);
-                // Levenberg–Marquardt damping per singular direction (Sugihara 2011)
-                const double lambda = 0.5 * g.y[i] * g.y[i] + kBaseDamping;
-                g.z[i] = g.y[i] / (sigma2 + lambda);
-                g.trace += sigma2 / (sigma2 + lambda); // section 3.4: trace of the damped range projector
-                g.rank += sigma2 > kBaseDamping ? 1 : 0;
-                g.predicted += sigma2 * g.z[i] * sigma2 * g.z[i];
-            }
-            g.predicted = std::sqrt(g.predicted); // ‖J N Δx‖: the task-space motion this step promises
-            g.u.noalias() = u * g.z;
-            v.noalias() = g.a.transpose() * g.u;
+            // eq. 3.24: (J N)† = V Σ† Uᵀ from the SVD J N = U Σ Vᵀ
+            g.svd.compute(g.a);
+            const int p = int(g.svd.singularValues().size());
+            g.y.head(p).noalias() = g.svd.matrixU().transpose() * g.eprime;
+            dampedStep(g.svd.singularValues(), g.y.head(p), g.z.head(p), g);
+            v.noalias() = g.svd.matrixV() * g.z.head(p);
         }
+        g.predicted = std::sqrt(g.predicted); // ‖J N Δx‖: the task-space motion this step promises
         if (m > 0) {
             // eq. 5.9: N³ keeps (J N)† bounded as N → 0
             for (int power = 0; power < 3; ++power) {
@@ -461,10 +559,9 @@ Solver& Solver::operator=(Solver&&) noexcept = default;
 
 const Model& Solver::model() const { return *m_model; }
 
-Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options)
+// Validates the stack, the seed and the options, and lays out the workspace for the stack's levels.
+std::optional<Error> Solver::prepare(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options, int& lastGroup)
 {
-    using Clock = std::chrono::steady_clock;
-    const auto start = Clock::now();
     const Model& model = *m_model;
     Workspace& w = *m_workspace;
     const int n = model.dofCount();
@@ -566,11 +663,25 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         w.js.resize(row, n);
         w.e.resize(row);
     }
-    const int lastGroup = groupCount - 1;
+    lastGroup = groupCount - 1;
     for (auto& group : w.groups) {
         group.analysed = false;
         group.lastPredicted = 0.0;
+        group.escaped = false;
     }
+
+    return std::nullopt;
+}
+
+Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options)
+{
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    const Model& model = *m_model;
+    Workspace& w = *m_workspace;
+    int lastGroup = -1;
+    if (auto error = prepare(stack, seed, options, lastGroup))
+        return *error;
 
     // warm start from the seed, brought inside the limits
     w.q = seed;
@@ -658,8 +769,28 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             group.lastPredicted = accepted && alpha >= 1.0 ? predicted : 0.0;
             group.lastStep = w.dq;
         }
-        // stall: no level has a meaningful distance left to its optimum
+        // stall: no level has a meaningful distance left to its optimum. A level stalled at a
+        // singular configuration (its J N has lost rank, as a stretched arm's does) may sit on a
+        // saddle where its gradient vanishes: it is nudged once along the directions it cannot see
+        // at first order, and the solve goes on when that lowers it
         if (!improving && !allConverged()) {
+            bool escaped = false;
+            for (int k = 0; k <= lastGroup && !escaped; ++k) {
+                Workspace::Group& group = w.groups[k];
+                if (group.escaped || !w.levelHasError(k, options.tolerance) || group.residual <= kNoiseFloor)
+                    continue;
+                w.jacobians(model, k);
+                w.levelStep(k, w.q, w.dq);
+                if (!w.rankDeficient(k))
+                    continue;
+                group.escaped = true;
+                escaped = w.escape(model, k, lastGroup);
+            }
+            if (escaped) {
+                for (auto& group : w.groups)
+                    group.lastPredicted = 0.0;
+                continue;
+            }
             result.status = limitsActive ? SolveStatus::LimitedByJointLimits : SolveStatus::ClosestReachable;
             break;
         }
@@ -684,6 +815,26 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
     }
     result.timeMs = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     return result;
+}
+
+Result<Eigen::VectorXd> Solver::levelStep(const TaskStack& stack, const Eigen::VectorXd& q, int level, const SolverOptions& options)
+{
+    const Model& model = *m_model;
+    Workspace& w = *m_workspace;
+    int lastGroup = -1;
+    if (auto error = prepare(stack, q, options, lastGroup))
+        return *error;
+    w.q = q;
+    w.clampInto(w.q);
+    for (int k = 0; k <= lastGroup; ++k) {
+        if (w.groups[k].key != level)
+            continue;
+        w.evaluate(model, w.q, lastGroup);
+        w.jacobians(model, k);
+        w.levelStep(k, w.q, w.dq);
+        return Eigen::VectorXd(w.dq);
+    }
+    return Error{"", "level " + std::to_string(level), "the stack has no enabled task at this level"};
 }
 
 } // namespace marionette

@@ -42,3 +42,5 @@ marionette_add_benchmark(bench_wholebody SOURCES bench_wholebody.cpp LIBS marion
 if(TARGET marionette_editor)
   marionette_add_benchmark(bench_playback SOURCES bench_playback.cpp LIBS marionette_editor)
 endif()
+# random hand targets, half out of reach, on each humanoid's default whole-body stack
+marionette_add_benchmark(bench_reach SOURCES bench_reach.cpp LIBS marionette_engine)

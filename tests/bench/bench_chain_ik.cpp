@@ -19,6 +19,7 @@
 #include <kdl_parser/kdl_parser.hpp>
 #endif
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -281,6 +282,28 @@ bool runRobot(const Robot& robot, int samples)
     return true;
 }
 
+// How far past a 3 ms budget an unreachable query runs (wall clock, what a caller waits)
+bool reportBudgetOverrun(const Robot& robot)
+{
+    auto loaded = marionette::loadUrdfFile(robot.urdf);
+    if (!loaded)
+        return false;
+    const auto chain = marionette::extractChain(*loaded->model, robot.base, robot.tip);
+    if (!chain)
+        return false;
+    marionette::ChainIkSolver solver(*chain);
+    Eigen::Isometry3d unreachable = Eigen::Isometry3d::Identity();
+    unreachable.translation() = Eigen::Vector3d(3.0, 0.0, 0.0);
+    double worst = 0.0;
+    for (int i = 0; i < 50; ++i) {
+        const auto start = std::chrono::steady_clock::now();
+        solver.solve(unreachable, chain->midConfiguration(), {.timeoutMs = 3.0});
+        worst = std::max(worst, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() - 3.0);
+    }
+    std::printf("%s: an unreachable query with a 3 ms budget returns at most %.3f ms late (50 queries)\n", robot.name.c_str(), worst);
+    return true;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -322,5 +345,7 @@ int main(int argc, char** argv)
         if (only.empty() || only == robot.name)
             ok = runRobot(robot, samples) && ok;
     }
+    if (only.empty() || only == "arm6")
+        ok = reportBudgetOverrun(robots[0]) && ok;
     return ok ? 0 : 1;
 }

@@ -21,6 +21,7 @@ private slots:
     void loopFollowsTheDrivenJoint();
     void textReport();
     void warmStartFromPose();
+    void fromTheStretchedZeroPose();
     void badInputExitsTwo_data();
     void badInputExitsTwo();
 };
@@ -109,6 +110,23 @@ void TestCliSolve::warmStartFromPose()
     const double a = q["joint1"].toDouble(), b = a + q["joint2"].toDouble(), c = b + q["joint3"].toDouble();
     QVERIFY(std::abs(std::cos(a) + std::cos(b) + std::cos(c) - 2.0) < 1e-6);
     QVERIFY(std::abs(std::sin(a) + std::sin(b) + std::sin(c)) < 1e-6);
+}
+
+void TestCliSolve::fromTheStretchedZeroPose()
+{
+    // the zero pose stretches the arm along the line: a singular pose where the target's gradient
+    // vanishes; the solve leaves it and ends at the projection (2, 0), 1 m from the target
+    const Run run = cli({"solve", robot("planar3/planar3.urdf"), stack("planar3_line.json"), "--json"});
+    QCOMPARE(run.exitCode, 0);
+    const QJsonObject json = parse(run.out);
+    QCOMPARE(json["status"].toString(), QString("closest_reachable"));
+    const QJsonObject q = json["configuration"].toObject();
+    const double a = q["joint1"].toDouble(), b = a + q["joint2"].toDouble(), c = b + q["joint3"].toDouble();
+    QVERIFY2(std::abs(std::cos(a) + std::cos(b) + std::cos(c) - 2.0) < 1e-6, qPrintable(QString::fromUtf8(run.out)));
+    QVERIFY(std::abs(std::sin(a) + std::sin(b) + std::sin(c)) < 1e-6);
+    const QJsonArray tasks = json["tasks"].toArray();
+    QCOMPARE(tasks[1].toObject()["id"].toString(), QString("target"));
+    QVERIFY(std::abs(tasks[1].toObject()["residual"].toDouble() - 1.0) < 1e-6);
 }
 
 void TestCliSolve::badInputExitsTwo_data()

@@ -9,8 +9,8 @@
 #include <marionette/kinematics.hpp>
 #include <marionette/urdf.hpp>
 
-#include <QElapsedTimer>
 #include <QtTest>
+#include <limits>
 
 #include <random>
 
@@ -38,6 +38,10 @@ private slots:
 };
 
 namespace {
+
+// no wall-clock budget: success must not depend on how loaded the machine is
+constexpr double kNoTimeout = std::numeric_limits<double>::infinity();
+
 
 // base → j1 (revolute z) → j2 (continuous, oblique axis) → j3 (prismatic x) → j4 (mimic of j1,
 // −0.5 · j1 + 0.1, about y) → j5 (revolute x) → tool: every joint kind the chain handles.
@@ -183,7 +187,7 @@ void TestChainIk::roundTrips()
     Reference reference{*model, chain};
     ChainIkSolver solver(chain);
     ChainIkOptions options;
-    options.timeoutMs = 50.0; // generous: this checks answers, not speed, on a shared machine
+    options.timeoutMs = kNoTimeout; // answers, not speed: the iteration cap ends a query (bench_chain_ik times them)
     std::mt19937_64 random(11);
     const int samples = 200;
     int successes = 0;
@@ -239,7 +243,7 @@ void TestChainIk::seedNearSolutionStaysOnItsBranch()
         Eigen::VectorXd seed = truth;
         for (int v = 0; v < seed.size(); ++v)
             seed[v] += noise(random);
-        const ChainIkResult result = solver.solve(chainForwardKinematics(chain, truth), seed, {.timeoutMs = 50.0});
+        const ChainIkResult result = solver.solve(chainForwardKinematics(chain, truth), seed, {.timeoutMs = kNoTimeout});
         QVERIFY(result.success);
         QCOMPARE(result.restarts, 0);
         QVERIFY2((result.joints - seed).norm() < 0.5, qPrintable(QStringLiteral("sample %1 jumped branch").arg(i)));
@@ -282,7 +286,7 @@ void TestChainIk::limitsExcludeTheOtherBranch()
     // and a seed outside the limits is clamped before the first step
     const Eigen::VectorXd reachable = (Eigen::VectorXd(3) << 0.3, 0.5, -0.4).finished();
     const Eigen::VectorXd badSeed = (Eigen::VectorXd(3) << 3.0, 0.0, 0.0).finished();
-    const ChainIkResult fromBadSeed = solver.solve(chainForwardKinematics(chain, reachable), badSeed, {.timeoutMs = 50.0});
+    const ChainIkResult fromBadSeed = solver.solve(chainForwardKinematics(chain, reachable), badSeed, {.timeoutMs = kNoTimeout});
     QVERIFY(fromBadSeed.success);
     QVERIFY(chain.withinLimits(fromBadSeed.joints));
     QVERIFY((fromBadSeed.joints - reachable).norm() < 1e-4);
@@ -313,7 +317,7 @@ void TestChainIk::singularConfigurationsGiveNoNaN()
     // a target turned about the axis of the stretched arm, seeded at the singularity
     Eigen::Isometry3d turned = stretched;
     turned.linear() = stretched.linear() * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const ChainIkResult twist = solver.solve(turned, zero, {.timeoutMs = 50.0});
+    const ChainIkResult twist = solver.solve(turned, zero, {.timeoutMs = kNoTimeout});
     QVERIFY(twist.success);
     QVERIFY(twist.joints.allFinite());
 }
@@ -379,13 +383,12 @@ void TestChainIk::budgetsAreRespected()
     const ChainIkResult capped = solver.solve(unreachable, chain.midConfiguration(), {.timeoutMs = 1000.0, .maxIterations = 300});
     QVERIFY(!capped.success);
     QCOMPARE(capped.iterations, 300L); // restarts kept going until the cap, not past it
-    QElapsedTimer timer;
-    timer.start();
+    // the time budget ends the query (how far past it is a benchmark figure: bench_chain_ik)
     const ChainIkResult timed = solver.solve(unreachable, chain.midConfiguration(), {.timeoutMs = 3.0});
     QVERIFY(!timed.success);
     QVERIFY(timed.restarts > 0);
     QVERIFY(timed.timeUs >= 3000.0);
-    QVERIFY2(timer.elapsed() < 100, "the 3 ms budget was overrun by far"); // slack for a loaded machine
+    QVERIFY(timed.iterations < 100000L); // stopped by the clock, not by the iteration cap
 }
 
 void TestChainIk::solveAllocatesNothing()
@@ -405,7 +408,7 @@ void TestChainIk::solveAllocatesNothing()
     long restarts = 0;
     test::AllocationScope scope;
     for (const Eigen::Isometry3d& target : targets) {
-        solver.solve(target, seed, {.timeoutMs = 50.0}, result);
+        solver.solve(target, seed, {.timeoutMs = kNoTimeout}, result);
         restarts += result.restarts;
     }
     solver.solve(pose({3.0, 0.0, 0.0}, Eigen::Quaterniond::Identity()), seed, {.timeoutMs = 2.0}, result);

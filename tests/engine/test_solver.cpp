@@ -9,6 +9,7 @@
 #include <marionette/urdf.hpp>
 
 #include <Eigen/QR>
+#include <Eigen/SVD>
 #include <QtTest>
 #include <random>
 
@@ -73,6 +74,54 @@ bool insideLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& lower, const 
     return (q.array() >= lower.array()).all() && (q.array() <= upper.array()).all();
 }
 
+// max |Δq| of the last 10 iterations of a solve (the solver is deterministic: the same solve
+// stopped 10 iterations earlier)
+double lastTenIterationsMotion(Solver& solver, const TaskStack& stack, const Eigen::VectorXd& seed, const SolveResult& result)
+{
+    SolverOptions earlier;
+    earlier.maxIterations = std::max(0, result.iterations - 10);
+    const auto before = solver.solve(stack, seed, earlier);
+    return before.ok() ? (result.q - before->q).lpNorm<Eigen::Infinity>() : INFINITY;
+}
+
+// the stacked weighted Jacobian and error of the enabled tasks of one level at q
+void levelRows(const Model& model, const TaskStack& stack, const Eigen::VectorXd& q, int level, Eigen::MatrixXd& j, Eigen::VectorXd& e)
+{
+    KinematicsData data(model);
+    forwardKinematics(model, data, q);
+    j.resize(0, model.dofCount());
+    e.resize(0);
+    for (const Task& task : stack.tasks) {
+        if (!task.enabled || task.level != level)
+            continue;
+        const int dim = task.dimension(model);
+        Eigen::MatrixXd jt(dim, model.dofCount());
+        Eigen::VectorXd et(dim);
+        taskJacobian(model, data, task, jt);
+        taskError(model, data, task, et);
+        j.conservativeResize(j.rows() + dim, Eigen::NoChange);
+        j.bottomRows(dim) = std::sqrt(task.weight) * jt;
+        e.conservativeResize(e.size() + dim);
+        e.tail(dim) = std::sqrt(task.weight) * et;
+    }
+}
+
+// the damped least-squares step of eq. 3.24 with the per-direction damping λᵢ = ½ (uᵢᵀe)² + 1e-10
+// of the first iteration, for any scalar type
+template <typename Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, 1> referenceStep(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& a, const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& e)
+{
+    Eigen::JacobiSVD<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> y = svd.matrixU().transpose() * e;
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> z = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(y.size());
+    for (Eigen::Index i = 0; i < y.size(); ++i) {
+        const Scalar sigma = svd.singularValues()[i];
+        if (sigma > Scalar(1e-14) * svd.singularValues()[0])
+            z[i] = sigma * y[i] / (sigma * sigma + Scalar(0.5) * y[i] * y[i] + Scalar(1e-10));
+    }
+    return svd.matrixV() * z;
+}
+
 } // namespace
 
 class TestSolver : public QObject {
@@ -96,6 +145,12 @@ private slots:
     void singularConfigurationsStayFinite();
     void budgetIsReported();
     void iterationsAllocateNothing();
+    void singularZeroPoseReachesTheOptimum();
+    void rhomboidJustOutOfReachSettles();
+    void stabilisationKeepsNearSingularLevelsAbove();
+    void levelStepStaysInTheNullspace();
+    void pseudoinverseMatchesLongDoubleNearSingularity_data();
+    void pseudoinverseMatchesLongDoubleNearSingularity();
 };
 
 void TestSolver::figure42bConflictingTasksMeetHalfway()
@@ -545,6 +600,167 @@ void TestSolver::iterationsAllocateNothing()
     QVERIFY(iterations > 3);
     QCOMPARE(manyCount, oneCount);
     QVERIFY(oneCount < 20);
+}
+
+void TestSolver::singularZeroPoseReachesTheOptimum()
+{
+    // thesis fig. 5.1: finger on the line y = 0, then as close as it gets to (2, −1). The zero pose
+    // stretches the arm along the line: the target's gradient vanishes there (a saddle, 1.41 m off)
+    const auto model = load("planar3/planar3.urdf");
+    Solver solver(model);
+    const int finger = model->findLink("finger");
+    TaskStack stack;
+    stack.tasks = {positionTask("line", 1, finger, {1.0, 0.0, 0.0}, AxisSelection::line(0)), positionTask("target", 2, finger, {2.0, -1.0, 0.0})};
+    const Eigen::VectorXd zero = Eigen::Vector3d::Zero();
+    const auto result = solver.solve(stack, zero);
+    QVERIFY(result.ok());
+    QVERIFY(result->status == SolveStatus::ClosestReachable);
+    const Eigen::Vector3d tip = linkPosition(*model, result->q, finger);
+    QVERIFY2((tip - Eigen::Vector3d(2.0, 0.0, 0.0)).norm() < 1e-6, qPrintable(QString("finger at %1 %2").arg(tip.x()).arg(tip.y())));
+    QVERIFY(std::abs(result->tasks[1].residual - 1.0) < 1e-6);
+    qInfo("%d iterations, the last 10 moved a joint by %.1e rad", result->iterations, lastTenIterationsMotion(solver, stack, zero, *result));
+}
+
+void TestSolver::rhomboidJustOutOfReachSettles()
+{
+    // the finger 3.3 mm beyond the farthest point it reaches toward (4, 3) m
+    const auto model = load("rhomboid/rhomboid.urdf");
+    Solver solver(model);
+    const int n = model->dofCount();
+    const int finger = model->findLink("finger");
+    const Eigen::Vector3d far(4.0, 3.0, 0.0);
+    TaskStack stack;
+    stack.tasks = {positionTask("far", 1, finger, far)};
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+    const auto edge = solver.solve(stack, zero);
+    QVERIFY(edge.ok());
+    const Eigen::Vector3d reach = linkPosition(*model, edge->q, finger);
+    const Eigen::Vector3d target = reach + 0.0033 * (far - reach).normalized();
+    stack.tasks[0].targetPosition = target;
+    const auto result = solver.solve(stack, zero);
+    QVERIFY(result.ok());
+    QEXPECT_FAIL("", "a target just out of reach still makes joint1 alternate until the budget ends", Abort);
+    QVERIFY2(result->status == SolveStatus::ClosestReachable, toString(result->status).data());
+    QVERIFY2(std::abs(result->tasks[1].residual - 0.0033) < 1e-6, qPrintable(QString("%1 m short").arg(result->tasks[1].residual)));
+    QVERIFY(result->tasks[0].residual < 1e-9); // the loop stays closed
+    const double motion = lastTenIterationsMotion(solver, stack, zero, *result);
+    QVERIFY2(motion < 1e-9, qPrintable(QString("the last 10 iterations moved a joint by %1 rad").arg(motion)));
+    qInfo("rhomboid 3.3 mm out of reach: %d iterations", result->iterations);
+}
+
+void TestSolver::stabilisationKeepsNearSingularLevelsAbove()
+{
+    // eq. 5.9: level 1 holds the finger of a nearly stretched arm (its smallest singular value
+    // about 4e-4, where the damped projector N = I − Ĵᵀ(ĴĴᵀ + εI)⁻¹Ĵ keeps ε / (σ² + ε) ≈ 6e-4 of
+    // that direction); level 2 bends joint 2. The step must leave the finger where it is: without
+    // the N³ of eq. 5.9 the step (J N)† e alone moves it
+    const auto model = load("planar3/planar3.urdf");
+    Solver solver(model);
+    const int finger = model->findLink("finger");
+    const Eigen::VectorXd q = Eigen::Vector3d(0.3, 1e-3, -5e-4);
+    TaskStack stack;
+    stack.tasks = {positionTask("hold", 1, finger, linkPosition(*model, q, finger))};
+    Task bend;
+    bend.id = "bend";
+    bend.kind = TaskKind::JointValue;
+    bend.level = 2;
+    bend.dof = 1;
+    bend.targetValue = 0.5;
+    stack.tasks.push_back(bend);
+    const auto step = solver.levelStep(stack, q, 2);
+    QVERIFY(step.ok());
+    Eigen::MatrixXd above, j2;
+    Eigen::VectorXd e1, e2;
+    levelRows(*model, stack, q, 1, above, e1);
+    levelRows(*model, stack, q, 2, j2, e2);
+    const double leak = (above * *step).norm();
+    // the same step without the stabilisation
+    const Eigen::MatrixXd gram = above * above.transpose() + 1e-10 * Eigen::MatrixXd::Identity(3, 3);
+    const Eigen::MatrixXd nullspace = Eigen::Matrix3d::Identity() - above.transpose() * gram.ldlt().solve(above);
+    const Eigen::VectorXd plain = referenceStep<double>(j2 * nullspace, e2);
+    const double plainLeak = (above * plain).norm();
+    qInfo("finger moved by %.2e m with N³, %.2e m without (steps %.2e and %.2e rad)", leak, plainLeak, step->norm(), plain.norm());
+    QVERIFY2(plainLeak > 1e-9, "the case is near-singular enough for the unstabilised step to move the finger");
+    QVERIFY2(leak < 1e-3 * plainLeak, qPrintable(QString("the finger moved by %1 m").arg(leak)));
+}
+
+void TestSolver::levelStepStaysInTheNullspace()
+{
+    // the projection itself, before any step-size control: on 2000 random humanoid configurations
+    // and stacks, each level's step barely moves the levels above it (‖Ĵ Δq‖ per unit step). Up to
+    // about 3e-10 was seen, above the 1e-10 the step-size control lets a level lose: that control
+    // and the restoration absorb the rest
+    const auto model = load("kid/kid.urdf");
+    Solver solver(model);
+    const int n = model->dofCount();
+    const Eigen::VectorXd lower = model->lowerLimits();
+    const Eigen::VectorXd upper = model->upperLimits();
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const auto [zeroLeft, zeroRight] = test::squatHands(*model, 0.0);
+    double worst = 0.0;
+    for (int cases = 0; cases < 2000; ++cases) {
+        Eigen::VectorXd q(n);
+        for (int i = 0; i < n; ++i) // away from the limits: a clamped joint's share is compensated, not projected
+            q[i] = lower[i] + (upper[i] - lower[i]) * (0.25 + 0.5 * unit(random));
+        auto jitter = [&](double size) { return Eigen::Vector3d(size * (2 * unit(random) - 1), size * (2 * unit(random) - 1), size * (2 * unit(random) - 1)); };
+        const TaskStack stack = test::humanoidStack(*model, zeroLeft + jitter(0.05), zeroRight + jitter(0.05),
+                                                    Eigen::Vector2d(0.01 * (2 * unit(random) - 1), -0.05 + 0.01 * (2 * unit(random) - 1)));
+        Eigen::MatrixXd above(0, n);
+        for (int level = 1; level <= 4; ++level) {
+            Eigen::MatrixXd j;
+            Eigen::VectorXd e;
+            levelRows(*model, stack, q, level, j, e);
+            const auto step = solver.levelStep(stack, q, level);
+            QVERIFY(step.ok());
+            if (level > 1 && step->norm() > 1e-12) {
+                const double stays = (above * *step).norm() / step->norm();
+                worst = std::max(worst, stays);
+                if (stays > 1e-9)
+                    QFAIL(qPrintable(QString("case %1: the step of level %2 moves the levels above by %3 per unit step").arg(cases).arg(level).arg(stays)));
+            }
+            above.conservativeResize(above.rows() + j.rows(), Eigen::NoChange);
+            above.bottomRows(j.rows()) = j;
+        }
+    }
+    qInfo("worst motion of the levels above per unit step: %.2e", worst);
+}
+
+void TestSolver::pseudoinverseMatchesLongDoubleNearSingularity_data()
+{
+    QTest::addColumn<double>("bend"); // rad: the arm's distance from the stretched pose
+    QTest::newRow("1e-3 rad from stretched") << 1e-3;
+    QTest::newRow("1e-5 rad from stretched") << 1e-5;
+    QTest::newRow("1e-7 rad from stretched") << 1e-7;
+}
+
+void TestSolver::pseudoinverseMatchesLongDoubleNearSingularity()
+{
+    // one level, the finger of a nearly stretched arm toward a point beside it: the solver's step
+    // against the same damped pseudoinverse computed in long double from the same J and e
+    QFETCH(double, bend);
+    const auto model = load("planar3/planar3.urdf");
+    Solver solver(model);
+    const int finger = model->findLink("finger");
+    const Eigen::VectorXd q = Eigen::Vector3d(0.3, bend, -0.5 * bend);
+    const Eigen::Vector3d tip = linkPosition(*model, q, finger);
+    const Eigen::Vector3d radial = tip.normalized();
+    const Eigen::Vector3d tangent(-radial.y(), radial.x(), 0.0);
+    TaskStack stack;
+    stack.tasks = {positionTask("reach", 1, finger, tip + 1e-3 * tangent + 1e-9 * radial)};
+    const auto step = solver.levelStep(stack, q, 1);
+    QVERIFY(step.ok());
+    Eigen::MatrixXd j;
+    Eigen::VectorXd e;
+    levelRows(*model, stack, q, 1, j, e);
+    using MatrixL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+    using VectorL = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+    const VectorL reference = referenceStep<long double>(j.cast<long double>(), e.cast<long double>());
+    const Eigen::VectorXd referenceD = reference.cast<double>();
+    const double error = (*step - referenceD).norm() / referenceD.norm();
+    const Eigen::JacobiSVD<MatrixL> svd(j.cast<long double>());
+    qInfo("smallest singular value %.2Le, step %.3e rad, relative error %.2e", svd.singularValues()[1], referenceD.norm(), error);
+    QVERIFY2(error < 1e-9, qPrintable(QString("relative error %1").arg(error)));
 }
 
 QTEST_GUILESS_MAIN(TestSolver)

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,7 +78,14 @@ public:
     // target, weight or seed, an unknown link or joint, and options of the wrong size.
     Result<SolveResult> solve(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options = {});
 
+    // The step the given level (a task level, or 0 for the loop closures) takes at q in the first
+    // iteration, before the step-size control: the damped least-squares step of its tasks in the
+    // nullspace of all levels above (with N³, eq. 5.9), inside the joint limits, the free joints
+    // taking over what the clamped ones leave. One value per degree of freedom (rad or m).
+    Result<Eigen::VectorXd> levelStep(const TaskStack& stack, const Eigen::VectorXd& q, int level, const SolverOptions& options = {});
+
 private:
+    std::optional<Error> prepare(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options, int& lastGroup);
     struct Workspace;
     std::shared_ptr<const Model> m_model;
     std::unique_ptr<Workspace> m_workspace;
