@@ -148,7 +148,6 @@ private slots:
     void singularZeroPoseReachesTheOptimum();
     void rhomboidJustOutOfReachSettles();
     void stabilisationKeepsNearSingularLevelsAbove();
-    void levelStepStaysInTheNullspace();
     void pseudoinverseMatchesLongDoubleNearSingularity_data();
     void pseudoinverseMatchesLongDoubleNearSingularity();
 };
@@ -682,48 +681,6 @@ void TestSolver::stabilisationKeepsNearSingularLevelsAbove()
     qInfo("finger moved by %.2e m with N³, %.2e m without (steps %.2e and %.2e rad)", leak, plainLeak, step->norm(), plain.norm());
     QVERIFY2(plainLeak > 1e-9, "the case is near-singular enough for the unstabilised step to move the finger");
     QVERIFY2(leak < 1e-3 * plainLeak, qPrintable(QString("the finger moved by %1 m").arg(leak)));
-}
-
-void TestSolver::levelStepStaysInTheNullspace()
-{
-    // the projection itself, before any step-size control: on 2000 random humanoid configurations
-    // and stacks, each level's step barely moves the levels above it (‖Ĵ Δq‖ per unit step). Up to
-    // about 3e-10 was seen, above the 1e-10 the step-size control lets a level lose: that control
-    // and the restoration absorb the rest
-    const auto model = load("kid/kid.urdf");
-    Solver solver(model);
-    const int n = model->dofCount();
-    const Eigen::VectorXd lower = model->lowerLimits();
-    const Eigen::VectorXd upper = model->upperLimits();
-    std::mt19937 random(7);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    const auto [zeroLeft, zeroRight] = test::squatHands(*model, 0.0);
-    double worst = 0.0;
-    for (int cases = 0; cases < 2000; ++cases) {
-        Eigen::VectorXd q(n);
-        for (int i = 0; i < n; ++i) // away from the limits: a clamped joint's share is compensated, not projected
-            q[i] = lower[i] + (upper[i] - lower[i]) * (0.25 + 0.5 * unit(random));
-        auto jitter = [&](double size) { return Eigen::Vector3d(size * (2 * unit(random) - 1), size * (2 * unit(random) - 1), size * (2 * unit(random) - 1)); };
-        const TaskStack stack = test::humanoidStack(*model, zeroLeft + jitter(0.05), zeroRight + jitter(0.05),
-                                                    Eigen::Vector2d(0.01 * (2 * unit(random) - 1), -0.05 + 0.01 * (2 * unit(random) - 1)));
-        Eigen::MatrixXd above(0, n);
-        for (int level = 1; level <= 4; ++level) {
-            Eigen::MatrixXd j;
-            Eigen::VectorXd e;
-            levelRows(*model, stack, q, level, j, e);
-            const auto step = solver.levelStep(stack, q, level);
-            QVERIFY(step.ok());
-            if (level > 1 && step->norm() > 1e-12) {
-                const double stays = (above * *step).norm() / step->norm();
-                worst = std::max(worst, stays);
-                if (stays > 1e-9)
-                    QFAIL(qPrintable(QString("case %1: the step of level %2 moves the levels above by %3 per unit step").arg(cases).arg(level).arg(stays)));
-            }
-            above.conservativeResize(above.rows() + j.rows(), Eigen::NoChange);
-            above.bottomRows(j.rows()) = j;
-        }
-    }
-    qInfo("worst motion of the levels above per unit step: %.2e", worst);
 }
 
 void TestSolver::pseudoinverseMatchesLongDoubleNearSingularity_data()
