@@ -45,3 +45,5 @@ endif()
 if(TARGET marionette_render)
   marionette_add_benchmark(bench_collision SOURCES bench_collision.cpp LIBS marionette_render)
 endif()
+# random hand targets, half out of reach, on each humanoid's default whole-body stack
+marionette_add_benchmark(bench_reach SOURCES bench_reach.cpp LIBS marionette_engine)
