@@ -14,6 +14,7 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QLineEdit>
+#include <QPushButton>
 #include <QtTest>
 
 namespace test = marionette::test;
@@ -116,16 +117,14 @@ void TestRobotSetup::dragKeepsFeetAndBalance()
     std::vector<Eigen::Isometry3d> feet;
     for (const Foot& foot : roles->feet)
         feet.push_back(document->linkInWorld(foot.link));
-    int dragId = 1000;
     for (const std::string& id : dragged) {
         for (int axis = 0; axis < 3; ++axis) {
             for (const double step : {0.05, -0.05}) {
                 const Task start = *document->stack().find(id);
                 const Eigen::Isometry3d base = document->linkInWorld(start.base);
-                // one drag of 10 updates, 5 cm along a world axis in all
-                ++dragId;
+                // 10 target moves, 5 cm along a world axis in all
                 for (int k = 1; k <= 10; ++k)
-                    document->moveTarget(id, start.targetPosition + base.linear().transpose() * (k * step / 10 * Eigen::Vector3d::Unit(axis)), dragId);
+                    document->moveTarget(id, start.targetPosition + base.linear().transpose() * (k * step / 10 * Eigen::Vector3d::Unit(axis)));
                 const QString row = QString("%1 %2 %3 cm").arg(QString::fromStdString(id)).arg("xyz"[axis]).arg(step * 100);
                 for (std::size_t i = 0; i < feet.size(); ++i) {
                     const Foot& foot = roles->feet[i];

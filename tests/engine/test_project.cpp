@@ -171,6 +171,7 @@ void TestProject::olderFileMigrates()
     current.project.clips[0].keyframes[1].interpolation = Interpolation::Smooth; // "cubic" in version 1
     current.project.robot.path = old.project.robot.path;
     current.project.generator = old.project.generator;
+    current.project.collision = old.project.collision; // version 1 had no collision settings
     QVERIFY(writeProject(*old.model, old.project) == writeProject(*current.model, current.project));
     QCOMPARE(json::parse(writeProject(*old.model, old.project))["format_version"].get<int>(), projectFormatVersion);
 }
@@ -186,7 +187,7 @@ void TestProject::malformedFilesAreRejected_data()
         change(doc);
         return QString::fromStdString(doc.dump(2));
     };
-    QTest::newRow("truncated") << QString::fromStdString(good.substr(0, good.size() / 2)) << "line " << "ends too early";
+    QTest::newRow("truncated") << QString::fromStdString(good.substr(0, good.size() / 2)) << "line " << "not valid JSON"; // wherever the cut falls
     QTest::newRow("empty") << "" << "line 1, column 1" << "not valid JSON";
     QTest::newRow("not an object") << "[1, 2]" << "" << "expected a JSON object";
     QTest::newRow("not a project") << edit([](json& d) { d["format"] = "something-else"; }) << "format" << "not a Marionette project";

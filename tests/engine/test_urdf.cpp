@@ -164,8 +164,13 @@ void TestUrdf::unresolvedMeshWarnsAndLoads()
     const auto loaded = loadUrdfFile(test::testDataPath("urdf/unresolved_mesh.urdf"));
     QVERIFY(loaded.ok());
     QCOMPARE(loaded->model->linkCount(), 2);
-    QCOMPARE(loaded->warnings.size(), std::size_t(1));
-    const QString message = QString::fromStdString(loaded->warnings.front().message());
+    // one warning for the mesh (the robot also has no inertials, which is a warning of its own)
+    QStringList meshWarnings;
+    for (const auto& warning : loaded->warnings)
+        if (QString::fromStdString(warning.message()).contains("package://"))
+            meshWarnings << QString::fromStdString(warning.message());
+    QCOMPARE(meshWarnings.size(), 1);
+    const QString message = meshWarnings.front();
     QVERIFY2(message.contains("link 'base'") && message.contains("package://nowhere_description/meshes/base.stl"), qPrintable(message));
     QVERIFY(loaded->model->links[0].visuals[0].geometry.meshPath.empty());
 }

@@ -26,6 +26,9 @@ add_library(marionette_meshes STATIC
   src/meshcache.cpp
   src/stl.cpp
   src/meshpoints.cpp
+  src/primitives.cpp
+  src/picking.cpp
+  src/camera.cpp
 )
 target_include_directories(marionette_meshes PUBLIC include PRIVATE src)
 target_link_libraries(marionette_meshes PUBLIC marionette_engine PRIVATE assimp::assimp)
@@ -33,10 +36,7 @@ set_target_properties(marionette_meshes PROPERTIES POSITION_INDEPENDENT_CODE ON)
 marionette_warnings(marionette_meshes)
 
 add_library(marionette_render STATIC
-  src/camera.cpp
-  src/primitives.cpp
   src/robotvisuals.cpp
-  src/picking.cpp
   src/renderer.cpp
   src/osmesacontext.cpp
   src/qtcontext.cpp

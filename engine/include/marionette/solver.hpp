@@ -2,8 +2,8 @@
 // The whole-body inverse-kinematics solver: a prioritised stack of tasks solved by damped least
 // squares through the SVD (thesis eq. 3.24), lower levels in the nullspace of all higher ones
 // with the optimal (J N)† and its N³ stabilisation (eq. 5.6–5.10, listing 5.2), joint limits
-// by clamping and handing the remaining error to the free joints (ch. 7), and adaptive damping
-// so that unreachable targets settle at the closest reachable configuration.
+// by clamping and handing the remaining error to the free joints (ch. 7), and damping per singular
+// direction; whole-body stacks out of reach do not always settle yet (developer guide).
 
 #include "marionette/kinematics.hpp"
 #include "marionette/model.hpp"
