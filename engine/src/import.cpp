@@ -513,6 +513,9 @@ Result<Project> importTrajectoryProject(const JointSamples& samples, const Model
     if (!samples.anchorLink.empty() && model.findLink(samples.anchorLink) >= 0)
         project->anchorLink = samples.anchorLink;
     project->exports.rate = samples.rate;
+    // a recorded trajectory carries its own timing (already at rest where it rests): baking it
+    // again plays it as it was, without easing its ends a second time
+    project->exports.keepEndVelocities = true;
     project->clips.push_back(std::move(clip.value()));
     return project;
 }
