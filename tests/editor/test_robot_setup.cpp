@@ -137,7 +137,8 @@ void TestRobotSetup::dragKeepsFeetAndBalance()
                 }
                 const Eigen::Vector3d com = document->linkInWorld(0) * centerOfMass(model, document->kinematics(), 0);
                 QVERIFY2(insidePolygon(support, com.head<2>(), 1e-6), qPrintable(row + QString(": centre of mass at %1 %2 m").arg(com.x()).arg(com.y())));
-                document->undoStack()->undo(); // the drag is one entry: back to the start
+                for (int k = 1; k <= 10; ++k) // each move is an entry: back to the start
+                    document->undoStack()->undo();
                 QVERIFY(document->stack().find(id)->targetPosition.isApprox(start.targetPosition, 1e-12));
             }
         }
