@@ -1,10 +1,8 @@
-# The engine: robot model, kinematics, inverse kinematics and motion. Eigen and urdfdom, no Qt.
+# The engine: robot model, kinematics, inverse kinematics and motion. Eigen and tinyxml2 (urdfdom is the reference its URDF reader is tested against), no Qt.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
-pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
 find_package(fcl 0.7 REQUIRED)   # self-collision distances (libfcl-dev)
 find_package(Qhull REQUIRED)     # convex hulls of collision meshes (libqhull-dev)
 # ROS 2 trajectory YAML written by hand: a real YAML parser, not a line reader
@@ -44,7 +42,7 @@ add_library(marionette_engine STATIC
 target_include_directories(marionette_engine PUBLIC include)
 target_link_libraries(marionette_engine
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 PkgConfig::CONSOLE_BRIDGE fcl Qhull::qhull_r PkgConfig::YAMLCPP)
+  PRIVATE PkgConfig::TINYXML2 fcl Qhull::qhull_r PkgConfig::YAMLCPP)
 set_target_properties(marionette_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 marionette_warnings(marionette_engine)
 

@@ -1,14 +1,12 @@
 // URDF loading: a validation pass over the XML (for messages that name the element and its
-// line), urdfdom for the model itself, then the link tree in depth-first pre-order.
+// line), then the model read from the same document, the link tree in depth-first pre-order.
 
 #include "marionette/urdf.hpp"
 
 #include "marionette/input.hpp"
 #include "marionette/xacro.hpp"
 
-#include <console_bridge/console.h>
 #include <tinyxml2.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <cctype>
@@ -29,7 +27,7 @@ namespace marionette {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// validation of the XML before urdfdom sees it
+// validation of the XML: messages that name the element and its line
 
 std::string lineOf(const tinyxml2::XMLElement* element)
 {
@@ -409,44 +407,74 @@ private:
 };
 
 // ---------------------------------------------------------------------------------------------
-// urdfdom, with its console messages captured instead of printed
+// reading the validated document
+//
+// The model is read from the tinyxml2 document the validator walked, with urdfdom's semantics
+// (rpy as fixed-axis x-y-z angles, an absent <axis> along x, absent bounds 0, mimic multiplier 1
+// and offset 0, a visual's material resolved by name against the robot's materials first).
+// urdfdom parsed the text a second time, with TinyXML 1 and an istringstream per number: half of
+// the load time of a 10,000-link robot. It stays the reference: test_urdf_reference compares both
+// readings on every robot in robots/ and ../shared/robots.
 
-class CapturingHandler final : public console_bridge::OutputHandler {
-public:
-    void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override
-    {
-        if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
-            errors.push_back(text);
-    }
-    std::vector<std::string> errors;
-};
-
-urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, std::vector<std::string>& errors)
+const char* text(const tinyxml2::XMLElement* element, const char* name)
 {
-    static std::mutex mutex; // console_bridge's output handler is process-wide
-    const std::lock_guard lock(mutex);
-    CapturingHandler handler;
-    console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
-    console_bridge::useOutputHandler(&handler);
-    urdf::ModelInterfaceSharedPtr parsed;
-    try {
-        parsed = urdf::parseURDF(xml);
-    } catch (const std::exception& exception) {
-        handler.errors.push_back(exception.what());
-    }
-    console_bridge::useOutputHandler(previous);
-    errors = std::move(handler.errors);
-    return parsed;
+    const char* value = element ? element->Attribute(name) : nullptr;
+    return value ? value : "";
 }
 
-Eigen::Isometry3d toIsometry(const urdf::Pose& pose)
+// `count` numbers of a validated attribute, or `fallback` when it is absent
+template <int N>
+Eigen::Matrix<double, N, 1> vectorOf(const tinyxml2::XMLElement* element, const char* name, const Eigen::Matrix<double, N, 1>& fallback)
 {
+    const char* value = element ? element->Attribute(name) : nullptr;
+    if (!value)
+        return fallback;
+    Eigen::Matrix<double, N, 1> out;
+    const char* at = value;
+    for (int i = 0; i < N; ++i) {
+        char* end = nullptr;
+        out[i] = std::strtod(at, &end);
+        at = end;
+    }
+    return out;
+}
+
+double numberOf(const tinyxml2::XMLElement* element, const char* name, double fallback)
+{
+    return vectorOf<1>(element, name, Eigen::Matrix<double, 1, 1>(fallback))[0];
+}
+
+// the <origin> child of `parent`: xyz, and rpy as rotations about the fixed x, y, z axes
+Eigen::Isometry3d originOf(const tinyxml2::XMLElement* parent)
+{
+    const auto* origin = parent->FirstChildElement("origin");
     Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
-    // urdfdom stores the quaternion as x, y, z, w; Eigen's constructor takes w first
-    const Eigen::Quaterniond rotation(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
-    transform.linear() = rotation.normalized().toRotationMatrix();
-    transform.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+    if (!origin)
+        return transform;
+    const Eigen::Vector3d rpy = vectorOf<3>(origin, "rpy", Eigen::Vector3d::Zero());
+    transform.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                             .toRotationMatrix();
+    transform.translation() = vectorOf<3>(origin, "xyz", Eigen::Vector3d::Zero());
     return transform;
+}
+
+struct Material {
+    bool hasColor = false;
+    Eigen::Vector4d color = Eigen::Vector4d(0.0, 0.0, 0.0, 1.0);
+    std::string texture;
+};
+
+Material materialOf(const tinyxml2::XMLElement* element)
+{
+    Material material;
+    if (const auto* color = element->FirstChildElement("color"); color && color->Attribute("rgba")) {
+        material.hasColor = true;
+        material.color = vectorOf<4>(color, "rgba", material.color);
+    }
+    if (const auto* texture = element->FirstChildElement("texture"))
+        material.texture = text(texture, "filename");
+    return material;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -577,42 +605,32 @@ std::string unresolvedReason(const std::string& uri, const std::string& urdfDir,
     return "package '" + package + "' not found (add the folder that holds it with --package-path or ROS_PACKAGE_PATH)";
 }
 
-Geometry convertGeometry(const urdf::GeometrySharedPtr& source, const std::string& urdfDir, const UrdfOptions& options)
+// the shape of a validated <visual> or <collision>
+Geometry geometryOf(const tinyxml2::XMLElement* part, const std::string& urdfDir, const UrdfOptions& options)
 {
     Geometry geometry;
-    switch (source->type) {
-    case urdf::Geometry::BOX: {
-        const auto& box = static_cast<const urdf::Box&>(*source);
+    const auto* shape = part->FirstChildElement("geometry")->FirstChildElement();
+    const std::string_view kind = shape->Name();
+    if (kind == "box") {
         geometry.type = GeometryType::Box;
-        geometry.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
-        break;
-    }
-    case urdf::Geometry::CYLINDER: {
-        const auto& cylinder = static_cast<const urdf::Cylinder&>(*source);
+        geometry.size = vectorOf<3>(shape, "size", Eigen::Vector3d::Zero());
+    } else if (kind == "cylinder") {
         geometry.type = GeometryType::Cylinder;
-        geometry.size = Eigen::Vector3d(cylinder.radius, cylinder.length, 0.0);
-        break;
-    }
-    case urdf::Geometry::SPHERE: {
-        const auto& sphere = static_cast<const urdf::Sphere&>(*source);
+        geometry.size = Eigen::Vector3d(numberOf(shape, "radius", 0.0), numberOf(shape, "length", 0.0), 0.0);
+    } else if (kind == "sphere") {
         geometry.type = GeometryType::Sphere;
-        geometry.size = Eigen::Vector3d(sphere.radius, 0.0, 0.0);
-        break;
-    }
-    case urdf::Geometry::MESH: {
-        const auto& mesh = static_cast<const urdf::Mesh&>(*source);
+        geometry.size = Eigen::Vector3d(numberOf(shape, "radius", 0.0), 0.0, 0.0);
+    } else {
         geometry.type = GeometryType::Mesh;
-        geometry.meshUri = mesh.filename;
-        geometry.meshScale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
-        geometry.meshPath = resolveResourceUri(mesh.filename, urdfDir, options);
-        break;
-    }
+        geometry.meshUri = text(shape, "filename");
+        geometry.meshScale = vectorOf<3>(shape, "scale", Eigen::Vector3d::Ones());
+        geometry.meshPath = resolveResourceUri(geometry.meshUri, urdfDir, options);
     }
     return geometry;
 }
 
 struct Builder {
-    const urdf::ModelInterface& source;
+    const tinyxml2::XMLElement* robot;
     const Scan& scan;
     const std::string& file;
     const std::string& urdfDir;
@@ -622,99 +640,128 @@ struct Builder {
     std::vector<UnresolvedResource> unresolved;
     std::map<std::string, int> linkIndex;
     std::map<std::string, int> jointIndex;
+    std::map<std::string, const tinyxml2::XMLElement*> linkElements;
+    std::map<std::string, const tinyxml2::XMLElement*> jointElements;
+    std::map<std::string, std::vector<const tinyxml2::XMLElement*>> childJoints; // link → its child joints, in file order
+    std::map<const tinyxml2::XMLElement*, Material> visualMaterials;            // <visual> → its resolved material
 
-    // The link tree from `root` in depth-first pre-order, each joint just before its child link,
-    // with an explicit stack: a chain of 100,000 links must not overflow the call stack.
-    void addTree(const urdf::LinkConstSharedPtr& root)
+    // The elements by name, and each visual's material as urdfdom resolves it: the robot's
+    // material of that name, else the first visual's own definition under that name.
+    // Returns the root link (the validator made sure there is exactly one).
+    std::string index()
+    {
+        std::map<std::string, Material> materials;
+        for (const auto* element = robot->FirstChildElement("material"); element; element = element->NextSiblingElement("material"))
+            materials.emplace(text(element, "name"), materialOf(element));
+        std::set<std::string> children;
+        for (const auto* element = robot->FirstChildElement(); element; element = element->NextSiblingElement()) {
+            const std::string_view tag = element->Name();
+            if (tag == "joint") {
+                jointElements.emplace(text(element, "name"), element);
+                childJoints[text(element->FirstChildElement("parent"), "link")].push_back(element);
+                children.insert(text(element->FirstChildElement("child"), "link"));
+            } else if (tag == "link") {
+                linkElements.emplace(text(element, "name"), element);
+                for (const auto* visual = element->FirstChildElement("visual"); visual; visual = visual->NextSiblingElement("visual")) {
+                    const auto* material = visual->FirstChildElement("material");
+                    if (!material)
+                        continue;
+                    const auto known = materials.emplace(text(material, "name"), materialOf(material)).first;
+                    visualMaterials.emplace(visual, known->second);
+                }
+            }
+        }
+        for (const auto* element = robot->FirstChildElement("link"); element; element = element->NextSiblingElement("link"))
+            if (!children.count(text(element, "name")))
+                return text(element, "name");
+        return {};
+    }
+
+    // The link tree from `root` in depth-first pre-order, each joint just before its child link
+    // and siblings in file order, with an explicit stack: a chain of 100,000 links must not
+    // overflow the call stack.
+    void addTree(const std::string& root)
     {
         struct Step {
-            urdf::LinkConstSharedPtr link; // the link to add, or
-            urdf::JointSharedPtr joint;    // the joint to add (then its child link), or
+            const tinyxml2::XMLElement* link = nullptr;  // the link to add, or
+            const tinyxml2::XMLElement* joint = nullptr; // the joint to add (then its child link), or
             int parentLink = -1;
             int finish = -1; // the link whose subtree is complete
         };
-        std::vector<Step> pending{{root, nullptr, -1, -1}};
+        std::vector<Step> pending{{linkElements.at(root), nullptr, -1, -1}};
         while (!pending.empty()) {
-            Step step = std::move(pending.back());
+            const Step step = pending.back();
             pending.pop_back();
             if (step.finish >= 0) {
                 model.links[step.finish].subtreeEnd = model.linkCount();
                 continue;
             }
             int parentJoint = -1;
-            urdf::LinkConstSharedPtr link = step.link;
+            const tinyxml2::XMLElement* link = step.link;
             if (step.joint) {
-                parentJoint = addJoint(*step.joint, step.parentLink);
+                parentJoint = addJoint(step.joint, step.parentLink);
                 model.links[step.parentLink].childJoints.push_back(parentJoint);
-                link = source.getLink(step.joint->child_link_name);
+                link = linkElements.at(text(step.joint->FirstChildElement("child"), "link"));
                 model.joints[parentJoint].childLink = model.linkCount();
             }
-            const int index = addLink(*link, parentJoint, step.parentLink);
+            const int index = addLink(link, parentJoint, step.parentLink);
             pending.push_back(Step{nullptr, nullptr, -1, index});
-            // children in the order their joints appear in the file
-            std::vector<urdf::JointSharedPtr> children = link->child_joints;
-            std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) { return scan.joints.at(a->name).order < scan.joints.at(b->name).order; });
-            for (auto child = children.rbegin(); child != children.rend(); ++child)
-                pending.push_back(Step{nullptr, *child, index, -1});
+            if (const auto found = childJoints.find(model.links[index].name); found != childJoints.end())
+                for (auto child = found->second.rbegin(); child != found->second.rend(); ++child)
+                    pending.push_back(Step{nullptr, *child, index, -1});
         }
     }
 
-    int addLink(const urdf::Link& link, int parentJoint, int parentLink)
+    int addLink(const tinyxml2::XMLElement* link, int parentJoint, int parentLink)
     {
         const int index = model.linkCount();
-        linkIndex[link.name] = index;
         Link& out = model.links.emplace_back();
-        out.name = link.name;
+        out.name = text(link, "name");
+        linkIndex[out.name] = index;
         out.parentJoint = parentJoint;
         out.parentLink = parentLink;
-        if (link.inertial) {
-            const Eigen::Isometry3d frame = toIsometry(link.inertial->origin);
-            out.mass = link.inertial->mass;
+        if (const auto* inertial = link->FirstChildElement("inertial")) {
+            const Eigen::Isometry3d frame = originOf(inertial);
+            out.mass = numberOf(inertial->FirstChildElement("mass"), "value", 0.0);
             out.centerOfMass = frame.translation();
-            const auto& i = *link.inertial;
+            const auto* i = inertial->FirstChildElement("inertia");
+            const double xx = numberOf(i, "ixx", 0.0), xy = numberOf(i, "ixy", 0.0), xz = numberOf(i, "ixz", 0.0);
+            const double yy = numberOf(i, "iyy", 0.0), yz = numberOf(i, "iyz", 0.0), zz = numberOf(i, "izz", 0.0);
             Eigen::Matrix3d inertia;
-            inertia << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+            inertia << xx, xy, xz, xy, yy, yz, xz, yz, zz;
             out.inertia = frame.linear() * inertia * frame.linear().transpose();
         }
         addGeometry(link, out);
         return index;
     }
 
-    void addGeometry(const urdf::Link& link, Link& out)
+    void addGeometry(const tinyxml2::XMLElement* link, Link& out)
     {
-        for (const auto& visual : link.visual_array) {
-            if (!visual || !visual->geometry)
-                continue;
+        for (const auto* visual = link->FirstChildElement("visual"); visual; visual = visual->NextSiblingElement("visual")) {
             Visual& v = out.visuals.emplace_back();
-            v.name = visual->name;
-            v.origin = toIsometry(visual->origin);
-            v.geometry = convertGeometry(visual->geometry, urdfDir, options);
-            v.materialName = visual->material_name;
-            urdf::MaterialSharedPtr material = visual->material;
-            if (!material && !visual->material_name.empty())
-                material = source.getMaterial(visual->material_name);
-            if (material) {
-                const auto& c = material->color;
-                // urdfdom leaves the colour at 0,0,0,0 when a material has only a texture
-                v.hasColor = c.r != 0.0f || c.g != 0.0f || c.b != 0.0f || c.a != 0.0f;
+            v.name = text(visual, "name");
+            v.origin = originOf(visual);
+            v.geometry = geometryOf(visual, urdfDir, options);
+            if (const auto found = visualMaterials.find(visual); found != visualMaterials.end()) {
+                const Material& material = found->second;
+                v.materialName = text(visual->FirstChildElement("material"), "name");
+                v.hasColor = material.hasColor;
                 if (v.hasColor)
-                    v.color = Eigen::Vector4d(c.r, c.g, c.b, c.a);
-                if (!material->texture_filename.empty()) {
-                    v.texturePath = resolveResourceUri(material->texture_filename, urdfDir, options);
+                    v.color = material.color;
+                if (!material.texture.empty()) {
+                    v.texturePath = resolveResourceUri(material.texture, urdfDir, options);
                     if (v.texturePath.empty())
-                        warnUnresolved(link.name, material->texture_filename, "texture", "texture");
+                        warnUnresolved(out.name, material.texture, "texture", "texture");
                 }
             }
-            warnIfUnresolved(link.name, v.geometry, "visual");
+            warnIfUnresolved(out.name, v.geometry, "visual");
         }
-        for (const auto& collision : link.collision_array) {
-            if (!collision || !collision->geometry)
-                continue;
+        for (const auto* collision = link->FirstChildElement("collision"); collision; collision = collision->NextSiblingElement("collision")) {
             Collision& c = out.collisions.emplace_back();
-            c.name = collision->name;
-            c.origin = toIsometry(collision->origin);
-            c.geometry = convertGeometry(collision->geometry, urdfDir, options);
-            warnIfUnresolved(link.name, c.geometry, "collision");
+            c.name = text(collision, "name");
+            c.origin = originOf(collision);
+            c.geometry = geometryOf(collision, urdfDir, options);
+            warnIfUnresolved(out.name, c.geometry, "collision");
         }
     }
 
@@ -731,41 +778,43 @@ struct Builder {
         warnings.push_back(Warning{file, "link '" + link + "'", what + " '" + uri + "' does not resolve to a file: " + reason});
     }
 
-    int addJoint(const urdf::Joint& joint, int parentLink)
+    int addJoint(const tinyxml2::XMLElement* joint, int parentLink)
     {
         const int index = model.jointCount();
-        jointIndex[joint.name] = index;
         Joint& out = model.joints.emplace_back();
-        out.name = joint.name;
+        out.name = text(joint, "name");
+        jointIndex[out.name] = index;
         out.parentLink = parentLink;
-        out.origin = toIsometry(joint.parent_to_joint_origin_transform);
-        out.axis = Eigen::Vector3d(joint.axis.x, joint.axis.y, joint.axis.z);
+        out.origin = originOf(joint);
+        // no <axis>: along x; an <axis> without xyz: the zero vector, as urdfdom reads them
+        const auto* axis = joint->FirstChildElement("axis");
+        out.axis = axis ? vectorOf<3>(axis, "xyz", Eigen::Vector3d::Zero()) : Eigen::Vector3d::UnitX();
         if (out.axis.norm() > 0.0)
             out.axis.normalize();
-        switch (joint.type) {
-        case urdf::Joint::REVOLUTE: out.type = JointType::Revolute; break;
-        case urdf::Joint::CONTINUOUS: out.type = JointType::Continuous; break;
-        case urdf::Joint::PRISMATIC: out.type = JointType::Prismatic; break;
-        default: out.type = JointType::Fixed; break;
-        }
-        if (joint.limits) {
+        const std::string_view type = text(joint, "type");
+        out.type = type == "revolute" ? JointType::Revolute : type == "continuous" ? JointType::Continuous : type == "prismatic" ? JointType::Prismatic : JointType::Fixed;
+        if (const auto* limit = joint->FirstChildElement("limit")) {
             if (out.type == JointType::Revolute || out.type == JointType::Prismatic) {
-                out.limits.lower = joint.limits->lower;
-                out.limits.upper = joint.limits->upper;
+                out.limits.lower = numberOf(limit, "lower", 0.0);
+                out.limits.upper = numberOf(limit, "upper", 0.0);
             }
-            if (scan.unboundedLimits.count(joint.name)) {
+            if (scan.unboundedLimits.count(out.name)) {
                 out.limits.lower = -std::numeric_limits<double>::infinity();
                 out.limits.upper = std::numeric_limits<double>::infinity();
-                warnings.push_back(Warning{file, "joint '" + joint.name + "' at line " + std::to_string(scan.joints.at(joint.name).line),
+                warnings.push_back(Warning{file, "joint '" + out.name + "' at line " + std::to_string(scan.joints.at(out.name).line),
                                            "the <limit> has neither lower nor upper: the joint is unlimited in position (velocity and effort kept)"});
             }
-            if (joint.limits->velocity > 0.0)
-                out.limits.velocity = joint.limits->velocity;
-            if (joint.limits->effort > 0.0)
-                out.limits.effort = joint.limits->effort;
+            if (const double velocity = numberOf(limit, "velocity", 0.0); velocity > 0.0)
+                out.limits.velocity = velocity;
+            if (const double effort = numberOf(limit, "effort", 0.0); effort > 0.0)
+                out.limits.effort = effort;
         }
         return index;
     }
+
+    // the <mimic> of a joint, or null
+    const tinyxml2::XMLElement* mimicOf(const std::string& joint) const { return jointElements.at(joint)->FirstChildElement("mimic"); }
+    bool fixedJoint(const std::string& joint) const { return std::string_view(text(jointElements.at(joint), "type")) == "fixed"; }
 
     // Degrees of freedom in pre-order of the joints; mimics resolved to their (transitive) leader.
     std::optional<Error> assignDofs()
@@ -773,48 +822,49 @@ struct Builder {
         // a movable joint that mimics a joint turned fixed (a reduced model) moves on its own
         std::set<std::string> ownDof;
         for (int j = 0; j < model.jointCount(); ++j) {
-            const urdf::JointConstSharedPtr sourceJoint = source.getJoint(model.joints[j].name);
-            if (!model.joints[j].movable() || !sourceJoint->mimic)
+            const std::string& name = model.joints[j].name;
+            const auto* mimic = mimicOf(name);
+            if (!model.joints[j].movable() || !mimic)
                 continue;
-            const urdf::JointConstSharedPtr leader = source.getJoint(sourceJoint->mimic->joint_name);
-            if (leader && leader->type == urdf::Joint::FIXED) {
-                ownDof.insert(sourceJoint->name);
-                warnings.push_back(Warning{file, "joint '" + sourceJoint->name + "' at line " + std::to_string(scan.joints.at(sourceJoint->name).line),
-                                           "mimics the fixed joint '" + leader->name + "': the <mimic> is ignored and the joint moves on its own"});
+            const std::string leader = text(mimic, "joint");
+            if (fixedJoint(leader)) {
+                ownDof.insert(name);
+                warnings.push_back(Warning{file, "joint '" + name + "' at line " + std::to_string(scan.joints.at(name).line),
+                                           "mimics the fixed joint '" + leader + "': the <mimic> is ignored and the joint moves on its own"});
             }
         }
         for (int j = 0; j < model.jointCount(); ++j) {
-            const urdf::JointConstSharedPtr sourceJoint = source.getJoint(model.joints[j].name);
-            if (model.joints[j].movable() && (!sourceJoint->mimic || ownDof.count(sourceJoint->name))) {
+            const std::string& name = model.joints[j].name;
+            if (model.joints[j].movable() && (!mimicOf(name) || ownDof.count(name))) {
                 model.joints[j].dof = model.dofCount();
                 model.dofJoints.push_back(j);
             }
         }
         for (int j = 0; j < model.jointCount(); ++j) {
             Joint& joint = model.joints[j];
-            const urdf::JointConstSharedPtr sourceJoint = source.getJoint(joint.name);
-            if (!sourceJoint->mimic || ownDof.count(sourceJoint->name))
+            const auto* mimic = mimicOf(joint.name);
+            if (!mimic || ownDof.count(joint.name))
                 continue;
             const std::string where = "joint '" + joint.name + "' at line " + std::to_string(scan.joints.at(joint.name).line);
             if (!joint.movable()) {
                 // reduced models turn joints fixed and keep their <mimic>; check_urdf accepts them
-                warnings.push_back(Warning{file, where, "a fixed joint cannot mimic another joint: its <mimic> of '" +
-                                                            sourceJoint->mimic->joint_name + "' is ignored"});
+                warnings.push_back(Warning{file, where, "a fixed joint cannot mimic another joint: its <mimic> of '" + std::string(text(mimic, "joint")) + "' is ignored"});
                 continue;
             }
-            joint.mimicOf = jointIndex.at(sourceJoint->mimic->joint_name);
+            joint.mimicOf = jointIndex.at(text(mimic, "joint"));
             double multiplier = 1.0;
             double offset = 0.0;
-            urdf::JointConstSharedPtr current = sourceJoint;
+            std::string current = joint.name;
             std::set<std::string> visited;
-            while (current->mimic && !ownDof.count(current->name)) {
-                if (!visited.insert(current->name).second)
+            while (mimicOf(current) && !ownDof.count(current)) {
+                if (!visited.insert(current).second)
                     return Error{file, where, "the mimic relations form a cycle"};
-                offset = multiplier * current->mimic->offset + offset;
-                multiplier *= current->mimic->multiplier;
-                current = source.getJoint(current->mimic->joint_name);
+                const auto* step = mimicOf(current);
+                offset = multiplier * numberOf(step, "offset", 0.0) + offset;
+                multiplier *= numberOf(step, "multiplier", 1.0);
+                current = text(step, "joint");
             }
-            const Joint& leader = model.joints[jointIndex.at(current->name)];
+            const Joint& leader = model.joints[jointIndex.at(current)];
             if (!leader.movable())
                 return Error{file, where, "mimics the fixed joint '" + leader.name + "'"};
             joint.dof = leader.dof;
@@ -889,19 +939,10 @@ Result<LoadedModel> loadUrdfString(std::string_view xml, const std::string& sour
     if (auto error = Validator(sourceName).run(document, scan))
         return *error;
 
-    std::vector<std::string> urdfdomErrors;
-    const urdf::ModelInterfaceSharedPtr parsed = parseWithUrdfdom(text, urdfdomErrors);
-    if (!parsed) {
-        std::string reason = "urdfdom rejected the file";
-        if (!urdfdomErrors.empty())
-            reason += ": " + urdfdomErrors.back();
-        return Error{sourceName, "", reason};
-    }
-
-    Builder builder{*parsed, scan, sourceName, baseDir, options, {}, {}, {}, {}, {}};
-    builder.model.name = parsed->getName();
+    Builder builder{document.RootElement(), scan, sourceName, baseDir, options, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+    builder.model.name = scan.robotName;
     builder.model.sourcePath = sourceName;
-    builder.addTree(parsed->getRoot());
+    builder.addTree(builder.index());
     if (auto error = builder.assignDofs())
         return *error;
     builder.findLoopFrames();

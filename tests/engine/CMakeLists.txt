@@ -1,5 +1,9 @@
 set(CMAKE_AUTOMOC ON)
 marionette_add_test(test_urdf SOURCES test_urdf.cpp LIBS marionette_engine)
+# urdfdom, the ROS reference parser, read beside the engine's own reader
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(URDFDOM_REFERENCE REQUIRED IMPORTED_TARGET urdfdom)
+marionette_add_test(test_urdf_reference SOURCES test_urdf_reference.cpp LIBS marionette_engine PkgConfig::URDFDOM_REFERENCE)
 marionette_add_test(test_kinematics SOURCES test_kinematics.cpp LIBS marionette_engine)
 marionette_add_test(test_allocations SOURCES test_allocations.cpp LIBS marionette_engine)
 marionette_add_test(test_posing SOURCES test_posing.cpp LIBS marionette_engine)
