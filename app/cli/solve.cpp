@@ -59,20 +59,38 @@ std::string format(double value, int precision = 9)
 int runSolve(const Arguments& args)
 {
     ArgumentParser parser("marionette-cli solve",
-                          "marionette-cli solve ROBOT.urdf STACK.json [--from POSE.json] [--json] [--package-path DIR]...\n\n"
+                          "marionette-cli solve ROBOT.urdf STACK.json [--from POSE.json] [--timeout-ms MS] [--max-iterations N] [--json]\n"
+                          "                     [--package-path DIR]...\n\n"
                           "Solves the whole-body task stack (docs/stack-format.md) from the zero pose or from POSE.json\n"
                           "({\"joint name\": value, ...}, rad or m) and prints the configuration (every movable joint,\n"
                           "mimic joints included, rad or m), each task's residual and each level's rank and rank defect.\n"
                           "Exit status: 0 converged or closest reachable (also when joint limits hold a task back),\n"
-                          "1 budget exhausted, 2 bad input.");
+                          "1 budget exhausted (the best configuration found is printed, and why the budget ran out),\n"
+                          "2 bad input.");
     parser.addOption("--from", "start configuration, {\"joint name\": value, ...}", "POSE.json");
     parser.addOption("--package-path", "a package root for package:// URIs (repeatable)", "DIR");
     parser.addFlag("--collisions", "also report the closest pair of links (self-collision model from the URDF's geometry)");
     parser.addFlag("--avoid", "keep every checked pair of links at least the margin apart, above the stack (implies --collisions)");
     parser.addOption("--margin", "the avoidance margin, m (default 0.01)", "M");
+    parser.addOption("--timeout-ms", "time budget of the solve, ms (overrides the stack's time_budget_ms)", "MS");
+    parser.addOption("--max-iterations", "iteration budget (overrides the stack's max_iterations)", "N");
     parser.addFlag("--json", "print one JSON object instead of text");
     if (const auto done = parser.parseCommand(args, 2, "ROBOT.urdf and STACK.json"))
         return *done;
+    const auto timeout = parser.number("--timeout-ms", -1.0);
+    const auto iterations = parser.number("--max-iterations", -1.0);
+    if (!timeout || !iterations) {
+        std::cerr << "marionette-cli solve: " << parser.error() << "\n";
+        return 2;
+    }
+    if (parser.value("--timeout-ms") && !(*timeout > 0.0 && *timeout <= 8.64e7)) {
+        std::cerr << "marionette-cli solve: option '--timeout-ms' must lie between 0 and 86400000 ms (a day)\n";
+        return 2;
+    }
+    if (parser.value("--max-iterations") && !(*iterations >= 0.0 && *iterations <= 1e6 && std::floor(*iterations) == *iterations)) {
+        std::cerr << "marionette-cli solve: option '--max-iterations' must be a whole number from 0 to 1000000\n";
+        return 2;
+    }
     const auto margin = parser.number("--margin", 0.01);
     if (!margin || !(*margin > 0.0) || *margin >= 0.05) {
         std::cerr << "marionette-cli solve: " << (margin ? "option '--margin' must lie between 0 and 0.05 m" : parser.error()) << "\n";
@@ -93,6 +111,11 @@ int runSolve(const Arguments& args)
         std::cerr << "marionette-cli solve: " << document.error().message() << "\n";
         return 2;
     }
+    SolverOptions options = document->options;
+    if (parser.value("--timeout-ms"))
+        options.timeBudgetMs = *timeout;
+    if (parser.value("--max-iterations"))
+        options.maxIterations = int(*iterations);
     Eigen::VectorXd seed = Eigen::VectorXd::Zero(model->dofCount());
     if (const auto from = parser.value("--from")) {
         const auto pose = readPose(*model, *from);
@@ -126,7 +149,7 @@ int runSolve(const Arguments& args)
     Solver solver(model);
     if (parser.has("--avoid"))
         avoiding.emplace(model, collision, avoidance);
-    const auto solved = avoiding ? avoiding->solve(document->stack, seed, document->options) : solver.solve(document->stack, seed, document->options);
+    const auto solved = avoiding ? avoiding->solve(document->stack, seed, options) : solver.solve(document->stack, seed, options);
     if (!solved) {
         Error error = solved.error();
         error.file = stackPath;
@@ -160,6 +183,8 @@ int runSolve(const Arguments& args)
         json["status"] = std::string(toString(result.status));
         json["iterations"] = result.iterations;
         json["time_ms"] = result.timeMs;
+        if (!result.note.empty())
+            json["note"] = result.note;
         nlohmann::json configuration = nlohmann::json::object();
         for (std::size_t j = 0; j < model->joints.size(); ++j)
             if (model->joints[j].movable())
@@ -183,7 +208,8 @@ int runSolve(const Arguments& args)
     }
 
     std::cout << "robot '" << model->name << "', stack " << stackPath << "\n"
-              << "status: " << toString(result.status) << ", " << result.iterations << " iterations, " << format(result.timeMs, 3) << " ms\n\n"
+              << "status: " << toString(result.status) << ", " << result.iterations << " iterations, " << format(result.timeMs, 3) << " ms\n"
+              << (result.note.empty() ? std::string() : "  " + result.note + "\n") << "\n"
               << "configuration (rad or m):\n";
     for (std::size_t j = 0; j < model->joints.size(); ++j) {
         const Joint& joint = model->joints[j];

@@ -46,6 +46,8 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <optional>
 
 namespace marionette {
@@ -70,11 +72,32 @@ constexpr int kHalvings = 10;               // step-size control: α down to 2�
 constexpr int kRestorationSweeps = 2;
 constexpr double kNoiseFloor = 1e-12;       // a residual this small is rounding: no step is tried
 
+// Scale. The dense decompositions of a level with r rows over n degrees of freedom cost about
+// r n min(r, n) multiply-adds and r n doubles: a rest pose over thousands of joints needs
+// gigabytes and minutes for one step. Before anything is allocated, the workspace and one pass of
+// every level are estimated; a stack whose workspace exceeds kWorkspaceLimitBytes is refused
+// (docs/limits.md), and under a finite time budget no pass is started that would not end before
+// the deadline: the solve then returns its last accepted configuration, the budget spent.
+constexpr double kWorkspaceLimitBytes = 2.0 * 1024.0 * 1024.0 * 1024.0;
+// a quarter of the rate tests/bench/bench_solver_scale measures for a rest pose over 400–800
+// joints on one core of a 2-core machine (about 5e7 a millisecond): the estimate errs towards
+// stopping early on a busy machine
+constexpr double kMultiplyAddsPerMs = 1.2e7;
+constexpr double kTimedPassCost = 1.0e6; // passes cheaper than this (under 0.1 ms) are not timed one by one
+
+// multiply-adds of the QR-preconditioned one-sided Jacobi SVD of a rows × cols matrix: the QR,
+// then the sweeps over the square factor. A rest pose's J N has orthonormal columns, its R is
+// nearly diagonal and one light sweep ends it; a dense level of a few dozen rows is cheap anyway.
+double svdCost(double rows, double cols)
+{
+    const double small = std::min(rows, cols), large = std::max(rows, cols);
+    return 2.0 * large * small * small + 4.0 * small * small * small;
+}
+
 // one-sided Jacobi SVD after a column-pivoting Householder QR (the R factor is square): accurate
 // to rounding in every singular value, where the eigendecomposition of (J N)(J N)ᵀ squares the
 // condition number
 using Svd = Eigen::JacobiSVD<Eigen::MatrixXd>;
-
 
 Error taskError(const Task& task, const std::string& reason)
 {
@@ -197,6 +220,23 @@ struct Solver::Workspace {
         Eigen::MatrixXd af;           // J F (r × nullity)
         Svd svdFree; // of J F
         Eigen::VectorXd tf, cf, work; // nullity
+        double passCost = 0.0; // multiply-adds of one pass of levelStep
+
+        static int nullityOf(int m, int r, int n) { return m > 0 && n - m > 0 && n - m < r ? n - m : 0; }
+
+        // the multiply-adds of one pass of levelStep and the doubles allocate() reserves
+        static void estimate(double m, double r, double n, double& cost, double& doubles)
+        {
+            const double nullity = nullityOf(int(m), int(r), int(n));
+            const double p = std::min(r, n);
+            cost = m * m * n + 2.0 * r * m * n + svdCost(r, n);
+            doubles = m * m + 2.0 * r * m + r * n + (r * n + r * p + n * p + p * p);
+            if (nullity > 0) {
+                const double pf = std::min(r, nullity);
+                cost = std::max(cost, m * m * n + n * nullity * m + r * n * nullity + svdCost(r, nullity));
+                doubles += n * m + n * nullity + r * nullity + (r * nullity + r * pf + nullity * pf + pf * pf);
+            }
+        }
 
         void allocate(int m, int r, int n)
         {
@@ -211,7 +251,7 @@ struct Solver::Workspace {
             for (auto* vec : {&comp, &compSolved, &tmp})
                 vec->resize(m);
             lastStep = Eigen::VectorXd::Zero(n);
-            nullity = m > 0 && n - m > 0 && n - m < r ? n - m : 0;
+            nullity = nullityOf(m, r, n);
             if (nullity > 0) {
                 qr = Eigen::HouseholderQR<Eigen::MatrixXd>(n, m);
                 linv.resize(m, m);
@@ -235,6 +275,25 @@ struct Solver::Workspace {
     Eigen::MatrixXd jraw, js;
     Eigen::VectorXd e;
     Eigen::VectorXd q, qTrial, dq, dqRestore, d, x, xh, v, scaleBase, scaleCur, lower, upper;
+    // the time budget: no costly pass starts that would not end before the deadline
+    bool timed = false;
+    std::chrono::steady_clock::time_point deadline;
+    bool outOfTime = false;
+    std::string overrun; // what did not fit in the budget, for the result's note
+
+    bool passFits(const Group& g)
+    {
+        if (!timed || g.passCost < kTimedPassCost)
+            return true;
+        const auto needed = std::chrono::duration<double, std::milli>(g.passCost / kMultiplyAddsPerMs);
+        if (std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(needed) <= deadline)
+            return true;
+        outOfTime = true;
+        overrun = "a step of the level with " + std::to_string(g.rows) + " rows over " + std::to_string(n) +
+                  " degrees of freedom takes about " + std::to_string(int(std::ceil(needed.count()))) +
+                  " ms, more than what is left of the time budget";
+        return false;
+    }
 
     void evaluate(const Model& model, const Eigen::VectorXd& config, int lastGroup);
     void jacobians(const Model& model, int lastGroup);
@@ -467,6 +526,8 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
     d.setZero();
     bool clamped = false;
     for (int pass = 0; pass <= n; ++pass) {
+        if (!passFits(g))
+            return clamped; // the step is not used: the solve stops at its last accepted configuration
         // the thesis's W (eq. 3.5) as a change of variables Δq = W^-½ x; locked columns are zero
         js.topRows(m + r).noalias() = jraw.topRows(m + r) * scaleCur.asDiagonal();
         const auto c = js.topRows(m);
@@ -560,7 +621,8 @@ Solver& Solver::operator=(Solver&&) noexcept = default;
 const Model& Solver::model() const { return *m_model; }
 
 // Validates the stack, the seed and the options, and lays out the workspace for the stack's levels.
-std::optional<Error> Solver::prepare(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options, int& lastGroup)
+std::optional<Error> Solver::prepare(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options, int& lastGroup,
+                                     std::string* unaffordable)
 {
     const Model& model = *m_model;
     Workspace& w = *m_workspace;
@@ -656,14 +718,51 @@ std::optional<Error> Solver::prepare(const TaskStack& stack, const Eigen::Vector
             w.groups.back().rows += item.dim;
     }
     w.totalRows = row;
-    if (reshape) {
+
+    // before anything is allocated: what one pass of each level costs and holds. Under a finite
+    // time budget, the levels from the first whose first pass would overrun it are left out (and
+    // reported); the workspace of the rest must stay within kWorkspaceLimitBytes
+    int kept = groupCount;
+    double doubles = 0.0;
+    double spentMs = 0.0;
+    for (int k = 0; k < groupCount; ++k) {
+        Workspace::Group& group = w.groups[k];
+        double size = 0.0;
+        Workspace::Group::estimate(group.row0, group.rows, n, group.passCost, size);
+        spentMs += group.passCost / kMultiplyAddsPerMs;
+        if (unaffordable && kept == groupCount && spentMs > options.timeBudgetMs) {
+            kept = k;
+            const std::string what = group.key == 0 ? std::string("the loop closures") : "level " + std::to_string(group.key);
+            *unaffordable = what + " and below are not solved: one step of its " + std::to_string(group.rows) + " rows over " +
+                            std::to_string(n) + " degrees of freedom takes about " + std::to_string(std::llround(std::ceil(spentMs))) +
+                            " ms with dense decompositions, more than the time budget of " + std::to_string(std::llround(options.timeBudgetMs)) + " ms";
+        }
+        if (kept == groupCount)
+            doubles += size;
+    }
+    const int keptRows = kept < groupCount ? w.groups[kept].row0 : row;
+    doubles += 2.0 * double(keptRows) * n;
+    if (8.0 * doubles > kWorkspaceLimitBytes) {
+        w.shape.clear();
+        w.groups.clear();
+        char gigabytes[32];
+        std::snprintf(gigabytes, sizeof gigabytes, "%.1f", 8.0 * doubles / 1e9);
+        return Error{"", "stack", "the solver would need " + std::string(gigabytes) + " GB for " + std::to_string(row) + " task rows over " +
+                                      std::to_string(n) + " degrees of freedom; the limit is 2 GiB (docs/limits.md): set a time budget, or leave the rest pose out"};
+    }
+    if (kept < groupCount) {
+        // the levels left out are never allocated; the next solve lays the workspace out again
+        w.shape.clear();
+        w.groups.resize(std::size_t(kept));
+    }
+    if (reshape || kept < groupCount) {
         for (auto& group : w.groups)
             group.allocate(group.row0, group.rows, n);
-        w.jraw.resize(row, n);
-        w.js.resize(row, n);
+        w.jraw.resize(keptRows, n);
+        w.js.resize(keptRows, n);
         w.e.resize(row);
     }
-    lastGroup = groupCount - 1;
+    lastGroup = kept - 1;
     for (auto& group : w.groups) {
         group.analysed = false;
         group.lastPredicted = 0.0;
@@ -680,8 +779,13 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
     const Model& model = *m_model;
     Workspace& w = *m_workspace;
     int lastGroup = -1;
-    if (auto error = prepare(stack, seed, options, lastGroup))
+    std::string leftOut; // levels whose first step cannot fit in the time budget
+    if (auto error = prepare(stack, seed, options, lastGroup, &leftOut))
         return *error;
+    w.timed = options.timeBudgetMs < 1e12; // beyond thirty years, no deadline
+    w.outOfTime = false;
+    if (w.timed)
+        w.deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(options.timeBudgetMs));
 
     // warm start from the seed, brought inside the limits
     w.q = seed;
@@ -725,6 +829,8 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                 continue;
             }
             limitsActive |= w.levelStep(k, w.q, w.dq);
+            if (w.outOfTime)
+                break;
             const double predicted = group.predicted;
             // a level converging linearly at rate ρ (non-zero residual, curved nullspace) is offered
             // the geometric series' sum first: α = 1 / (1 − ρ)
@@ -769,6 +875,12 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             group.lastPredicted = accepted && alpha >= 1.0 ? predicted : 0.0;
             group.lastStep = w.dq;
         }
+        if (w.outOfTime) {
+            // a pass that would overrun the deadline was not started: the last accepted q stands
+            w.evaluate(model, w.q, lastGroup);
+            result.status = SolveStatus::BudgetExhausted;
+            break;
+        }
         // stall: no level has a meaningful distance left to its optimum. A level stalled at a
         // singular configuration (its J N has lost rank, as a stretched arm's does) may sit on a
         // saddle where its gradient vanishes: it is nudged once along the directions it cannot see
@@ -781,10 +893,16 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                     continue;
                 w.jacobians(model, k);
                 w.levelStep(k, w.q, w.dq);
+                if (w.outOfTime)
+                    break;
                 if (!w.rankDeficient(k))
                     continue;
                 group.escaped = true;
                 escaped = w.escape(model, k, lastGroup);
+            }
+            if (w.outOfTime) {
+                result.status = SolveStatus::BudgetExhausted;
+                break;
             }
             if (escaped) {
                 for (auto& group : w.groups)
@@ -797,7 +915,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
     }
 
     // per-level analysis at the final configuration when no iteration ran
-    for (int k = 0; k <= lastGroup; ++k) {
+    for (int k = 0; k <= lastGroup && !w.outOfTime; ++k) {
         if (!w.groups[k].analysed) {
             w.jacobians(model, k);
             w.levelStep(k, w.q, w.dq);
@@ -807,6 +925,21 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
     result.q = w.q;
     result.iterations = iterations;
     result.tasks.resize(w.items.size());
+    if (!leftOut.empty()) {
+        // the levels left out: their residuals at the final configuration, and the budget spent
+        forwardKinematics(model, w.kin, w.q);
+        Eigen::VectorXd error;
+        for (auto& item : w.items)
+            if (item.group > lastGroup) {
+                error.resize(item.dim);
+                taskError(model, w.kin, *item.task, error);
+                item.residual = error.norm();
+            }
+        result.status = SolveStatus::BudgetExhausted;
+        result.note = leftOut;
+    } else if (w.outOfTime) {
+        result.note = w.overrun;
+    }
     for (const auto& item : w.items)
         result.tasks[item.order] = TaskReport{item.task->id, item.key, item.residual};
     for (int k = 0; k <= lastGroup; ++k) {
@@ -822,8 +955,10 @@ Result<Eigen::VectorXd> Solver::levelStep(const TaskStack& stack, const Eigen::V
     const Model& model = *m_model;
     Workspace& w = *m_workspace;
     int lastGroup = -1;
-    if (auto error = prepare(stack, q, options, lastGroup))
+    if (auto error = prepare(stack, q, options, lastGroup, nullptr))
         return *error;
+    w.timed = false;
+    w.outOfTime = false;
     w.q = q;
     w.clampInto(w.q);
     for (int k = 0; k <= lastGroup; ++k) {

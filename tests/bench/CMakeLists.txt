@@ -47,3 +47,4 @@ if(TARGET marionette_render)
 endif()
 # random hand targets, half out of reach, on each humanoid's default whole-body stack
 marionette_add_benchmark(bench_reach SOURCES bench_reach.cpp LIBS marionette_engine)
+marionette_add_benchmark(bench_solver_scale SOURCES bench_solver_scale.cpp LIBS marionette_engine)

@@ -6,9 +6,14 @@
 #include "testsupport.hpp"
 
 #include <QDir>
+#include <QElapsedTimer>
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -21,6 +26,7 @@ class TestCliBadInput : public QObject {
 private slots:
     void refused_data();
     void refused();
+    void largeSolveHonoursItsTimeBudget();
 };
 
 namespace {
@@ -205,6 +211,62 @@ void TestCliBadInput::refused()
         QVERIFY2(!QFile::exists(dir.filePath(output)), qPrintable(output + QStringLiteral(" was written")));
     const QStringList temporaries = QDir(dir.path()).entryList(QStringList{QStringLiteral(".*.tmp-*")}, QDir::Files | QDir::Hidden);
     QVERIFY2(temporaries.isEmpty(), qPrintable(QStringLiteral("left behind: ") + temporaries.join(QLatin1String(", "))));
+}
+
+// A 10,000-link chain (9,999 joints): its tip turned above a rest pose of 9,999 rows, with one second and five
+// iterations. Before, the solve ran for minutes in gigabytes; now it answers within the budget,
+// the tip moved towards its target, the rest pose left out and said so.
+void TestCliBadInput::largeSolveHonoursItsTimeBudget()
+{
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString urdf = dir.filePath(QStringLiteral("chain.urdf"));
+    const QString stack = dir.filePath(QStringLiteral("stack.json"));
+    QFile robot(urdf);
+    QVERIFY(robot.open(QIODevice::WriteOnly));
+    robot.write(test::generatedRobot(10000, false));
+    robot.close();
+    // the chain stands straight up, 0.01 m a joint, every axis along z: the tip at z = 99.99 m
+    // (root frame) can only turn about z; ask for a quarter turn of the tip about z
+    QFile file(stack);
+    QVERIFY(file.open(QIODevice::WriteOnly));
+    file.write(R"({"tasks": [
+        {"id": "tip", "kind": "orientation", "level": 1, "base": "l0", "link": "l9999",
+         "target": {"orientation": {"x": 0, "y": 0, "z": 0.7071067811865476, "w": 0.7071067811865476}}},
+        {"id": "rest", "kind": "posture", "level": 2, "weight": 0.1, "target": {"rest": {}}}],
+      "solver": {"time_budget_ms": 60000, "max_iterations": 200}})");
+    file.close();
+
+    QProcess process;
+    QElapsedTimer clock;
+    clock.start();
+    process.start(cliProgram, {QStringLiteral("solve"), urdf, stack, QStringLiteral("--timeout-ms"), QStringLiteral("1000"),
+                               QStringLiteral("--max-iterations"), QStringLiteral("5"), QStringLiteral("--json")});
+    QVERIFY(process.waitForStarted());
+    // a hang guard, not a speed test: the run took more than 120 s before
+    QVERIFY2(process.waitForFinished(60000), "no answer within 60 s");
+    const qint64 wallMs = clock.elapsed();
+    QCOMPARE(process.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(process.exitCode(), 1); // budget exhausted, the documented status
+    const auto json = nlohmann::json::parse(process.readAllStandardOutput().toStdString(), nullptr, false);
+    QVERIFY2(json.is_object(), process.readAllStandardError().constData());
+    QCOMPARE(QString::fromStdString(json.value("status", "")), QStringLiteral("budget_exhausted"));
+    const QString note = QString::fromStdString(json.value("note", ""));
+    QVERIFY2(note.contains(QLatin1String("level 2")) && note.contains(QLatin1String("9999 rows over 9999 degrees of freedom")), qPrintable(note));
+    // the solver's own clock stays within the budget (the deadline is checked before every
+    // costly step; cheap ones may end just after it)
+    QVERIFY2(json.value("time_ms", 1e9) < 1500.0, qPrintable(QString::number(json.value("time_ms", 1e9))));
+    qInfo("10,000-joint chain, 1 s budget: solver %.0f ms, the whole command %lld ms", json.value("time_ms", 0.0), wallMs);
+    // the tip turned towards its target: the residual fell from the quarter turn (1.5708 rad)
+    double tip = -1.0, rest = -1.0;
+    for (const auto& task : json["tasks"]) {
+        if (task["id"] == "tip")
+            tip = task["residual"].get<double>();
+        if (task["id"] == "rest")
+            rest = task["residual"].get<double>();
+    }
+    QVERIFY2(tip >= 0.0 && tip < 0.5 * M_PI / 2.0, qPrintable(QString::number(tip)));
+    QVERIFY2(rest > 0.0, "the rest pose's residual is reported at the answer");
 }
 
 QTEST_GUILESS_MAIN(TestCliBadInput)

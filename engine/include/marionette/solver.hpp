@@ -62,6 +62,9 @@ struct SolveResult {
     double timeMs = 0.0;
     std::vector<TaskReport> tasks;   // enabled tasks, in stack order
     std::vector<LevelReport> levels; // in priority order, loop closures first
+    // why the budget ran out before the solve could finish what it had started (empty otherwise):
+    // a step too costly for what was left of the time budget
+    std::string note;
 };
 
 // The solver and its workspace for one model. Not thread-safe: use one per thread.
@@ -85,7 +88,8 @@ public:
     Result<Eigen::VectorXd> levelStep(const TaskStack& stack, const Eigen::VectorXd& q, int level, const SolverOptions& options = {});
 
 private:
-    std::optional<Error> prepare(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options, int& lastGroup);
+    std::optional<Error> prepare(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options, int& lastGroup,
+                                 std::string* unaffordable);
     struct Workspace;
     std::shared_ptr<const Model> m_model;
     std::unique_ptr<Workspace> m_workspace;
