@@ -340,7 +340,8 @@ Result<CollisionModel> buildCollisionModel(const Model& model, const CollisionBu
     }
     for (const auto& [a, b] : options.srdfDisabled) {
         const int p = pairIndex(model.findLink(a), model.findLink(b));
-        if (p >= 0 && collision.pairs[p].state == PairState::Enabled)
+        // the SRDF's word over the sampled guesses (never, always, at zero); adjacency stays
+        if (p >= 0 && collision.pairs[p].state != PairState::Adjacent)
             collision.pairs[p].state = PairState::Srdf;
     }
     return collision;

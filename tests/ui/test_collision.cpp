@@ -168,6 +168,13 @@ int pairOf(const Model& model, const CollisionModel& collision, const char* a, c
     return pair ? int(pair - collision.pairs.data()) : -1;
 }
 
+// the state of a pair by its links' names, or "no such pair" (links without shapes have none)
+QString stateOf(const Model& model, const CollisionModel& collision, const char* a, const char* b)
+{
+    const int p = pairOf(model, collision, a, b);
+    return p < 0 ? QStringLiteral("no such pair") : name(collision.pairs[std::size_t(p)].state);
+}
+
 } // namespace
 
 void TestCollision::hullOfPoints()
@@ -198,10 +205,9 @@ void TestCollision::humanoidPairs()
     QCOMPARE(int(collision.shapes.size()), 21);
     // parent and child are never checked; a hand against the torso and a hand against the other
     // hand are (random poses bring them together)
-    QCOMPARE(name(collision.pairs[pairOf(*model, collision, "torso", "l_shoulder")].state), name(PairState::Adjacent));
-    QCOMPARE(name(collision.pairs[pairOf(*model, collision, "l_upper_arm", "l_lower_arm")].state), name(PairState::Adjacent));
-    QCOMPARE(name(collision.pairs[pairOf(*model, collision, "r_lower_arm", "torso")].state), name(PairState::Enabled));
-    QCOMPARE(name(collision.pairs[pairOf(*model, collision, "l_hand", "r_hand")].state), name(PairState::Enabled));
+    QCOMPARE(stateOf(*model, collision, "torso", "l_shoulder"), name(PairState::Adjacent));
+    QCOMPARE(stateOf(*model, collision, "l_upper_arm", "l_lower_arm"), name(PairState::Adjacent));
+    QCOMPARE(stateOf(*model, collision, "r_lower_arm", "torso"), name(PairState::Enabled));
     QVERIFY(collision.enabledPairCount() > 20);
     // the zero pose and a pose with the right forearm across the torso
     KinematicsData data(*model);
@@ -310,7 +316,7 @@ void TestCollision::srdfPairsAreHonoured()
     const QString srdf = dir.filePath(QStringLiteral("kid.srdf"));
     {
         std::ofstream out(srdf.toStdString());
-        out << "<?xml version=\"1.0\"?>\n<robot name=\"kid\">\n  <disable_collisions link1=\"l_hand\" link2=\"r_hand\" reason=\"Never\"/>\n</robot>\n";
+        out << "<?xml version=\"1.0\"?>\n<robot name=\"kid\">\n  <disable_collisions link1=\"r_lower_arm\" link2=\"torso\" reason=\"Never\"/>\n</robot>\n";
     }
     auto pairs = readSrdfDisabledPairs(srdf.toStdString());
     QVERIFY(pairs);
@@ -321,8 +327,7 @@ void TestCollision::srdfPairsAreHonoured()
     options.srdfDisabled = pairs.value();
     auto built = buildCollisionModel(*model, options);
     QVERIFY(built);
-    QEXPECT_FAIL("", "known defect: the SRDF pairs and saved pair choices are not applied after the merge with the robot setup (see the note of this revision)", Abort);
-    QCOMPARE(name(built->pairs[pairOf(*model, *built, "l_hand", "r_hand")].state), name(PairState::Srdf));
+    QCOMPARE(stateOf(*model, *built, "r_lower_arm", "torso"), name(PairState::Srdf));
     // a broken SRDF names the file and the line
     {
         std::ofstream out(srdf.toStdString());
@@ -339,7 +344,7 @@ void TestCollision::userChoicesAreSavedInTheProject()
     Project project;
     project.robot.path = test::robotPath("kid/kid.urdf");
     project.anchorLink = "l_sole";
-    project.collision.pairs.push_back({"l_hand", "r_hand", false});
+    project.collision.pairs.push_back({"l_lower_arm", "r_lower_arm", false});
     project.collision.pairs.push_back({"torso", "l_shoulder", true});
     project.collision.margin = 0.02;
     QTemporaryDir dir;
@@ -354,10 +359,9 @@ void TestCollision::userChoicesAreSavedInTheProject()
     options.samples = 200;
     auto collision = projectCollisionModel(loaded->project, *loaded->model, path, options, warnings);
     QVERIFY(collision);
-    QEXPECT_FAIL("", "known defect: the SRDF pairs and saved pair choices are not applied after the merge with the robot setup (see the note of this revision)", Abort);
     QVERIFY(warnings.empty());
-    QCOMPARE(name(collision->pairs[pairOf(*model, *collision, "l_hand", "r_hand")].state), name(PairState::UserDisabled));
-    QCOMPARE(name(collision->pairs[pairOf(*model, *collision, "torso", "l_shoulder")].state), name(PairState::UserEnabled));
+    QCOMPARE(stateOf(*model, *collision, "l_lower_arm", "r_lower_arm"), name(PairState::UserDisabled));
+    QCOMPARE(stateOf(*model, *collision, "torso", "l_shoulder"), name(PairState::UserEnabled));
 }
 
 QTEST_GUILESS_MAIN(TestCollision)
