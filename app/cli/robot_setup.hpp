@@ -7,6 +7,9 @@
 #include <marionette/setup.hpp>
 #include <marionette/srdf.hpp>
 #include <marionette/urdf.hpp>
+#ifdef MARIONETTE_HAVE_MESHES
+#include <marionette/render/meshpoints.hpp>
+#endif
 
 #include <iostream>
 #include <memory>
@@ -54,7 +57,11 @@ inline std::optional<RobotWithSetup> loadRobotWithSetup(const std::string& comma
         robot.warnings.insert(robot.warnings.end(), checked.begin(), checked.end());
         srdf = std::move(read.value());
     }
-    robot.setup = setupRobot(*robot.model, srdf ? &*srdf : nullptr);
+    SetupOptions setupOptions;
+#ifdef MARIONETTE_HAVE_MESHES
+    setupOptions.readMesh = render::meshPointsReader(); // COLLADA and OBJ feet get their soles' polygons
+#endif
+    robot.setup = setupRobot(*robot.model, srdf ? &*srdf : nullptr, setupOptions);
     robot.warnings.insert(robot.warnings.end(), robot.setup.warnings.begin(), robot.setup.warnings.end());
     for (const Warning& warning : robot.warnings)
         std::cerr << "warning: " << warning.message() << "\n";

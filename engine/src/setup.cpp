@@ -38,7 +38,8 @@ std::string lowercase(std::string_view text)
 bool contains(std::string_view haystack, std::string_view needle) { return lowercase(haystack).find(needle) != std::string::npos; }
 
 // ---------------------------------------------------------------------------------------------
-// geometry as points (link frame): primitives sampled, STL meshes read, other meshes by origin
+// geometry as points (link frame): primitives sampled, STL meshes read, other meshes through the
+// options' reader (else by their origin)
 
 std::vector<Eigen::Vector3d> readStlVertices(const std::string& path)
 {
@@ -83,8 +84,37 @@ std::vector<Eigen::Vector3d> readStlVertices(const std::string& path)
 
 bool isStl(const std::string& path) { return lowercase(std::filesystem::path(path).extension().string()) == ".stl"; }
 
+// A mesh file's vertices (file frame): STL read here, other formats by `readMesh`; each file once.
+using MeshVertexCache = std::map<std::string, std::vector<Eigen::Vector3d>>;
+const std::vector<Eigen::Vector3d>& meshVertices(const std::string& path, const SetupOptions& options, MeshVertexCache& cache)
+{
+    const auto found = cache.find(path);
+    if (found != cache.end())
+        return found->second;
+    std::vector<Eigen::Vector3d> vertices;
+    if (isStl(path)) {
+        vertices = readStlVertices(path);
+    } else if (options.readMesh) {
+        // a file that cannot be read counts by its origin, as without a reader
+        if (auto read = options.readMesh(path)) {
+            vertices = std::move(read.value());
+            // every finite vertex, at most about 6000 of them: the lowest face survives the thinning
+            std::erase_if(vertices, [](const Eigen::Vector3d& v) { return !v.allFinite(); });
+            if (vertices.size() > 6000) {
+                const std::size_t step = vertices.size() / 6000 + 1;
+                std::vector<Eigen::Vector3d> kept;
+                for (std::size_t i = 0; i < vertices.size(); i += step)
+                    kept.push_back(vertices[i]);
+                vertices = std::move(kept);
+            }
+        }
+    }
+    return cache.emplace(path, std::move(vertices)).first->second;
+}
+
 // Points on one geometry, in the link frame; `exact` false when a mesh could not be read.
-void samplePoints(const Geometry& geometry, const Eigen::Isometry3d& origin, std::vector<Eigen::Vector3d>& out, bool& exact)
+void samplePoints(const Geometry& geometry, const Eigen::Isometry3d& origin, const SetupOptions& options, MeshVertexCache& cache,
+                  std::vector<Eigen::Vector3d>& out, bool& exact)
 {
     constexpr int ring = 16;
     switch (geometry.type) {
@@ -111,8 +141,8 @@ void samplePoints(const Geometry& geometry, const Eigen::Isometry3d& origin, std
         }
         break;
     case GeometryType::Mesh:
-        if (!geometry.meshPath.empty() && isStl(geometry.meshPath)) {
-            const auto vertices = readStlVertices(geometry.meshPath);
+        if (!geometry.meshPath.empty()) {
+            const auto& vertices = meshVertices(geometry.meshPath, options, cache);
             for (const auto& v : vertices)
                 out.push_back(origin * v.cwiseProduct(geometry.meshScale));
             if (!vertices.empty())
@@ -148,18 +178,18 @@ struct Analysis {
     double zmin = 0.0, zmax = 0.0;
     std::vector<End> ends;
 
-    explicit Analysis(const Model& m) : model(m), q0(m.clamp(Eigen::VectorXd::Zero(m.dofCount()))), data(m)
+    Analysis(const Model& m, const SetupOptions& options) : model(m), q0(m.clamp(Eigen::VectorXd::Zero(m.dofCount()))), data(m)
     {
         forwardKinematics(model, data, q0);
         points.resize(model.linkCount());
         exactPoints.assign(model.linkCount(), true);
         hasRoundGeometry.assign(model.linkCount(), false);
-        std::map<std::string, std::vector<Eigen::Vector3d>> meshCache;
+        MeshVertexCache meshCache;
         for (int l = 0; l < model.linkCount(); ++l) {
             const Link& link = model.links[l];
             bool exact = true;
             auto add = [&](const Geometry& geometry, const Eigen::Isometry3d& origin) {
-                samplePoints(geometry, origin, points[l], exact);
+                samplePoints(geometry, origin, options, meshCache, points[l], exact);
                 hasRoundGeometry[l] = hasRoundGeometry[l] || geometry.type != GeometryType::Box;
             };
             if (!link.collisions.empty()) {
@@ -464,9 +494,9 @@ bool firstIsLeft(const Analysis& a, int first, int second, const Eigen::Vector3d
 
 } // namespace
 
-Foot footOfLink(const Model& model, int link)
+Foot footOfLink(const Model& model, int link, const SetupOptions& options)
 {
-    const Analysis a(model);
+    const Analysis a(model, options);
     // the rigid body of the link: up to the child of its last movable joint, then everything fixed below
     int start = link;
     while (start > 0 && !a.movable(start))
@@ -521,14 +551,14 @@ bool robotKindFromString(std::string_view text, RobotKind& kind)
     return false;
 }
 
-RobotRoles detectRoles(const Model& model)
+RobotRoles detectRoles(const Model& model, const SetupOptions& options)
 {
     RobotRoles roles;
     if (model.dofCount() == 0) {
         roles.notes.push_back("no movable joint: nothing to pose");
         return roles;
     }
-    const Analysis a(model);
+    const Analysis a(model, options);
     const double height = a.height();
 
     // legs reach the ground and hang from a trunk that is rigidly the root's
@@ -646,7 +676,7 @@ RobotRoles detectRoles(const Model& model)
     return roles;
 }
 
-RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::VectorXd& restPose)
+RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::VectorXd& restPose, const SetupOptions& options)
 {
     RobotSetup setup;
     setup.roles = roles;
@@ -665,7 +695,7 @@ RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::
     } else {
         setup.anchor.link = roles.kind == RobotKind::Wheeled || roles.kind == RobotKind::Arm ? roles.base : 0;
         if (roles.kind == RobotKind::Wheeled)
-            ground = Analysis(model).zmin; // the wheels' lowest points
+            ground = Analysis(model, options).zmin; // the wheels' lowest points
     }
     setup.anchor.linkInWorld = Eigen::Translation3d(0.0, 0.0, -ground) * data.linkInRoot[setup.anchor.link];
     if (legged && roles.feet[std::clamp(roles.anchorFoot, 0, int(roles.feet.size()) - 1)].flat) {
@@ -781,14 +811,23 @@ RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::
     return setup;
 }
 
-RobotSetup setupRobot(const Model& model, const Srdf* srdf)
+Eigen::VectorXd namedPoseConfiguration(const Model& model, const NamedPose& pose)
 {
-    RobotRoles roles = detectRoles(model);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dofCount());
+    for (const auto& [joint, value] : pose.joints)
+        if (const int dof = model.findDof(joint); dof >= 0)
+            q[dof] = value;
+    return model.clamp(q);
+}
+
+RobotSetup setupRobot(const Model& model, const Srdf* srdf, const SetupOptions& options)
+{
+    RobotRoles roles = detectRoles(model, options);
     std::vector<std::string> changes;
     if (srdf)
         changes = applySrdfRoles(model, *srdf, roles);
     roles.notes.insert(roles.notes.end(), changes.begin(), changes.end());
-    RobotSetup setup = buildSetup(model, roles);
+    RobotSetup setup = buildSetup(model, roles, {}, options);
     if (srdf) {
         for (const auto& state : srdf->groupStates)
             setup.namedPoses.push_back(NamedPose{state.name, state.joints});
@@ -802,14 +841,15 @@ RobotSetup setupRobot(const Model& model, const Srdf* srdf)
         pointContacts = pointContacts || (foot.flat && foot.contactInLink.size() < 3);
     if (!pointContacts)
         return setup;
-    const Analysis a(model);
+    const Analysis a(model, options);
     for (const Foot& foot : roles.feet) {
         bool exact = true;
         for (int l = foot.link; l >= 0 && !a.movable(l); l = model.links[l].parentLink)
             exact = exact && a.exactPoints[l];
         if (foot.flat && foot.contactInLink.size() < 3 && !exact)
             setup.warnings.push_back(Warning{model.sourcePath, "link '" + model.links[foot.link].name + "'",
-                                             "the foot's meshes cannot be read for its contact (only STL can): the support is taken at the sole point"});
+                                             options.readMesh ? "the foot's meshes cannot be read for its contact: the support is taken at the sole point"
+                                                             : "the foot's meshes cannot be read for its contact (only STL can without a mesh reader): the support is taken at the sole point"});
     }
     return setup;
 }
@@ -1017,7 +1057,50 @@ void applySetup(const Model& model, const RobotSetup& setup, Project& project)
             contact.polygon.emplace_back(corner.x(), corner.y());
         project.contacts.push_back(std::move(contact));
     }
-    project.extra["setup"] = {{"kind", std::string(toString(setup.roles.kind))}, {"roles", rolesToJson(model, setup.roles)}};
+    nlohmann::json setupJson = {{"kind", std::string(toString(setup.roles.kind))}, {"roles", rolesToJson(model, setup.roles)}};
+    if (!setup.namedPoses.empty()) {
+        setupJson["named_poses"] = nlohmann::json::array();
+        for (const NamedPose& pose : setup.namedPoses) {
+            nlohmann::json joints = nlohmann::json::object();
+            for (const auto& [joint, value] : pose.joints)
+                joints[joint] = value;
+            setupJson["named_poses"].push_back({{"name", pose.name}, {"joints", joints}});
+        }
+    }
+    if (!setup.restPoseName.empty())
+        setupJson["rest_pose"] = setup.restPoseName;
+    project.extra["setup"] = std::move(setupJson);
+}
+
+std::vector<NamedPose> projectNamedPoses(const Project& project)
+{
+    std::vector<NamedPose> poses;
+    const auto setup = project.extra.find("setup");
+    if (setup == project.extra.end() || !setup->is_object())
+        return poses;
+    const auto named = setup->find("named_poses");
+    if (named == setup->end() || !named->is_array())
+        return poses;
+    for (const auto& entry : *named) {
+        if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string() || !entry.contains("joints") || !entry["joints"].is_object())
+            continue; // a hand-edited entry that is not a pose: left out, the others stay offered
+        NamedPose pose;
+        pose.name = entry["name"].get<std::string>();
+        for (const auto& [joint, value] : entry["joints"].items())
+            if (value.is_number() && std::isfinite(value.get<double>()))
+                pose.joints.emplace_back(joint, value.get<double>());
+        poses.push_back(std::move(pose));
+    }
+    return poses;
+}
+
+std::string projectRestPoseName(const Project& project)
+{
+    const auto setup = project.extra.find("setup");
+    if (setup == project.extra.end() || !setup->is_object())
+        return {};
+    const auto name = setup->find("rest_pose");
+    return name != setup->end() && name->is_string() ? name->get<std::string>() : std::string();
 }
 
 Result<RobotRoles> projectRoles(const Model& model, const Project& project)

@@ -183,8 +183,14 @@ void TestCliSetup::handDragKeepsFeet()
     const QString restFile = dir.filePath("rest.json");
     writeJson(restFile, setup["stack"]);
     const Run restRun = cli({"solve", urdf, restFile, "--json"});
-    QCOMPARE(restRun.exitCode, 0);
-    const KinematicsData before = placeFeet(parse(restRun.out)["configuration"]);
+    // the feet and the balance hold at once; a hand may stay a little off its target where the
+    // lean over the middle of the soles asks more than straight arms give (iCub: 0.6 mm, exit 1)
+    QVERIFY2(restRun.exitCode == 0 || restRun.exitCode == 1, restRun.err.constData());
+    const json rest = parse(restRun.out);
+    for (const auto& task : rest["tasks"])
+        if (task["level"] == 1 || task["id"] == "balance")
+            QVERIFY2(task["residual"].get<double>() < 1e-6, task.dump().c_str());
+    const KinematicsData before = placeFeet(rest["configuration"]);
 
     std::vector<std::string> dragged;
     for (const auto& task : setup["stack"]["tasks"])

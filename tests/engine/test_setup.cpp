@@ -12,6 +12,9 @@
 #include <marionette/srdf.hpp>
 #include <marionette/urdf.hpp>
 #include <marionette/xacro.hpp>
+#ifdef MARIONETTE_HAVE_MESHES
+#include <marionette/render/meshpoints.hpp>
+#endif
 
 #include <nlohmann/json.hpp>
 
@@ -32,6 +35,8 @@ private slots:
     void draggingKeepsFeetAndBalance_data();
     void draggingKeepsFeetAndBalance();
     void rolesRoundTripThroughAProject();
+    void meshFeetStandOnTheirSoles_data();
+    void meshFeetStandOnTheirSoles();
     void srdfRolesWin();
     void srdfErrorsNameThePlace();
     void xacroRunsTheUsersProgram();
@@ -58,6 +63,25 @@ std::shared_ptr<const Model> loadRobot(const Robot& robot)
     if (!loaded)
         qFatal("%s", loaded.error().message().c_str());
     return loaded->model;
+}
+
+// The setup as the editor and the CLI make it: meshes of every format read for the feet.
+SetupOptions withMeshes()
+{
+    SetupOptions options;
+#ifdef MARIONETTE_HAVE_MESHES
+    options.readMesh = render::meshPointsReader();
+#endif
+    return options;
+}
+
+// m², of a convex polygon
+double area(const std::vector<Eigen::Vector2d>& polygon)
+{
+    double twice = 0.0;
+    for (std::size_t i = 0; i < polygon.size(); ++i)
+        twice += polygon[i].x() * polygon[(i + 1) % polygon.size()].y() - polygon[(i + 1) % polygon.size()].x() * polygon[i].y();
+    return 0.5 * std::abs(twice);
 }
 
 QString linkName(const Model& model, int link) { return link >= 0 ? QString::fromStdString(model.links[link].name) : QString(); }
@@ -151,7 +175,7 @@ void TestSetup::roles()
     if (shared)
         MARIONETTE_REQUIRE_SHARED_ROBOTS();
     const auto model = loadRobot({path, shared});
-    const RobotSetup setup = setupRobot(*model);
+    const RobotSetup setup = setupRobot(*model, nullptr, withMeshes());
     const RobotRoles& roles = setup.roles;
     QTEST(QString::fromUtf8(toString(roles.kind).data()), "kind");
     QTEST(roles.leftFoot >= 0 ? linkName(*model, roles.feet[roles.leftFoot].link) : QString(), "leftFoot");
@@ -177,7 +201,7 @@ void TestSetup::standsOnTheGround()
     if (shared)
         MARIONETTE_REQUIRE_SHARED_ROBOTS();
     const auto model = loadRobot({path, shared});
-    const RobotSetup setup = setupRobot(*model);
+    const RobotSetup setup = setupRobot(*model, nullptr, withMeshes());
     KinematicsData data(*model);
     forwardKinematics(*model, data, setup.restPose);
     placeInWorld(*model, data, setup.anchor);
@@ -207,7 +231,7 @@ void TestSetup::draggingKeepsFeetAndBalance()
     if (shared)
         MARIONETTE_REQUIRE_SHARED_ROBOTS();
     const auto model = loadRobot({path, shared});
-    const RobotSetup setup = setupRobot(*model);
+    const RobotSetup setup = setupRobot(*model, nullptr, withMeshes());
     const TaskStack& stack = setup.stack.stack;
     std::vector<std::string> dragged;
     for (const char* id : {"left_hand", "right_hand"})
@@ -263,7 +287,7 @@ void TestSetup::draggingKeepsFeetAndBalance()
 void TestSetup::rolesRoundTripThroughAProject()
 {
     const auto model = loadRobot({"kid/kid.urdf", false});
-    const RobotSetup setup = setupRobot(*model);
+    const RobotSetup setup = setupRobot(*model, nullptr, withMeshes());
     Project project;
     applySetup(*model, setup, project);
     QCOMPARE(project.anchorLink, std::string("l_sole"));
@@ -279,6 +303,56 @@ void TestSetup::rolesRoundTripThroughAProject()
     const auto bad = rolesFromJson(*model, broken, "p.marionette", "setup");
     QVERIFY(!bad.ok());
     QCOMPARE(QString::fromStdString(bad.error().message()), QString("p.marionette: setup.roles.head: the robot has no link 'no_such_link'"));
+}
+
+void TestSetup::meshFeetStandOnTheirSoles_data()
+{
+    QTest::addColumn<QString>("path");
+    QTest::addColumn<double>("minimumArea"); // m²
+    // iCub's feet are COLLADA meshes: each sole a polygon of its own, the support between them an area
+    QTest::newRow("icub") << "icub/example-robot-data/robots/icub_description/robots/icub.urdf" << 0.01;
+    QTest::newRow("icub_reduced") << "icub/example-robot-data/robots/icub_description/robots/icub_reduced.urdf" << 0.01;
+}
+
+void TestSetup::meshFeetStandOnTheirSoles()
+{
+    QFETCH(QString, path);
+    QFETCH(double, minimumArea);
+#ifndef MARIONETTE_HAVE_MESHES
+    QSKIP("built without ui/: no mesh reader for COLLADA feet");
+#endif
+    MARIONETTE_REQUIRE_SHARED_ROBOTS();
+    const auto model = loadRobot({path, true});
+    const RobotSetup setup = setupRobot(*model, nullptr, withMeshes());
+    QCOMPARE(setup.roles.feet.size(), std::size_t(2));
+    for (const Foot& foot : setup.roles.feet) {
+        QVERIFY2(foot.flat, qPrintable(linkName(*model, foot.link)));
+        QVERIFY2(foot.contactInLink.size() >= 3, qPrintable(QString("%1: %2 contact corners").arg(linkName(*model, foot.link)).arg(foot.contactInLink.size())));
+        // the sole polygon lies in the sole plane
+        for (const Eigen::Vector3d& corner : foot.contactInLink)
+            QVERIFY(std::abs(corner.z() - foot.soleInLink.z()) < 1e-9);
+    }
+    for (const Warning& warning : setup.warnings)
+        QVERIFY2(warning.reason.find("cannot be read for its contact") == std::string::npos, warning.message().c_str());
+    QVERIFY2(area(setup.supportPolygon) > minimumArea, qPrintable(QString("support polygon of %1 m²").arg(area(setup.supportPolygon))));
+    // the sole polygons are a foot's size: no more than 30 cm long
+    KinematicsData data(*model);
+    forwardKinematics(*model, data, setup.restPose);
+    placeInWorld(*model, data, setup.anchor);
+    for (const Foot& foot : setup.roles.feet) {
+        double length = 0.0;
+        for (const auto& a : foot.contactInLink)
+            for (const auto& b : foot.contactInLink)
+                length = std::max(length, (a - b).norm());
+        QVERIFY2(length > 0.05 && length < 0.3, qPrintable(QString("%1 sole %2 m long").arg(linkName(*model, foot.link)).arg(length)));
+        // on the ground: every corner at z = 0 (within 10 µm: iCub's sole frames are turned by
+        // 3.14159 rad, not π, so the soles tilt by microradians)
+        for (const auto& corner : foot.contactInLink)
+            QVERIFY2(std::abs((data.linkInWorld[foot.link] * corner).z()) < 1e-5, qPrintable(QString("%1 corner %2 %3 %4 at z = %5 m").arg(linkName(*model, foot.link)).arg(corner.x()).arg(corner.y()).arg(corner.z()).arg((data.linkInWorld[foot.link] * corner).z())));
+    }
+    // without a mesh reader the same feet are points, as before
+    const RobotSetup points = setupRobot(*model);
+    QVERIFY(area(points.supportPolygon) < 1e-9);
 }
 
 void TestSetup::srdfRolesWin()
@@ -297,8 +371,20 @@ void TestSetup::srdfRolesWin()
     QCOMPARE(linkName(*model, setup.roles.rightHand), QString("RightHand"));
     QVERIFY(setup.stack.stack.find("left_hand"));
     QCOMPARE(setup.stack.stack.find("left_hand")->link, model->findLink("LeftForeArm"));
-    QCOMPARE(setup.namedPoses.size(), std::size_t(1));
+    QCOMPARE(setup.namedPoses.size(), std::size_t(2));
     QCOMPARE(setup.namedPoses[0].name, std::string("arms_forward"));
+    QCOMPARE(setup.namedPoses[1].name, std::string("left_arm_bent"));
+    // a named pose as a configuration: its joints set (rad), the others at zero
+    const Eigen::VectorXd bent = namedPoseConfiguration(*model, setup.namedPoses[1]);
+    QCOMPARE(bent[model->findDof("LeftShoulderPitch")], -0.4);
+    QCOMPARE(bent[model->findDof("LeftShoulderRoll")], 0.3);
+    QCOMPARE(bent[model->findDof("LeftElbow")], -0.8);
+    QCOMPARE(bent.cwiseAbs().sum(), 1.5);
+    // beyond the limits it is clamped, a joint the robot lacks is skipped
+    const Eigen::VectorXd clamped = namedPoseConfiguration(*model, NamedPose{"bad", {{"LeftElbow", 1.0}, {"NoSuchJoint", 2.0}, {"LeftKnee", 3.0}}});
+    QCOMPARE(clamped[model->findDof("LeftElbow")], 0.0);
+    QCOMPARE(clamped[model->findDof("LeftKnee")], 2.5);
+    QCOMPARE(clamped.cwiseAbs().sum(), 2.5);
     // found beside the URDF by name
     QCOMPARE(QString::fromStdString(findSrdfBeside(test::testDataPath("urdf/setup/biped.urdf"))).section('/', -1), QString("biped.srdf"));
 }

@@ -20,6 +20,7 @@
 //   arm     the base is the anchor; level 1 each tool's pose; level 2 the rest posture;
 //   other   level 1 the rest posture.
 
+#include "marionette/collision.hpp"
 #include "marionette/kinematics.hpp"
 #include "marionette/model.hpp"
 #include "marionette/result.hpp"
@@ -83,24 +84,36 @@ struct RobotSetup {
     std::vector<Eigen::Vector2d> supportPolygon; // m, world x/y, counter-clockwise convex hull of the feet's contacts
     StackDocument stack;                        // the default stack (above)
     std::vector<NamedPose> namedPoses;           // rest poses offered by an SRDF
+    std::string restPoseName;                   // the named pose restPose is, empty for the zero pose
     std::vector<Warning> warnings;              // roles that could not be found, point contacts guessed
 };
 
+struct SetupOptions {
+    // Reads the vertices of meshes other than STL (COLLADA, OBJ...; render::meshPointsReader reads
+    // them through assimp). Empty: such a mesh counts by its link frame only, so a foot made of one
+    // gets a point contact.
+    MeshPointsReader readMesh;
+};
+
 // Classifies the robot and finds its roles from the kinematic tree, its geometry at the zero pose
-// and the link names. STL meshes are read for their lowest points; other mesh formats count by
-// their link frame only.
-RobotRoles detectRoles(const Model& model);
+// and the link names. STL meshes are read for their lowest points, other meshes through
+// options.readMesh.
+RobotRoles detectRoles(const Model& model, const SetupOptions& options = {});
 
 // The foot a link makes (its sole point and contact polygon from the geometry of the link and of
 // the links fixed to it), for roles edited by hand.
-Foot footOfLink(const Model& model, int link);
+Foot footOfLink(const Model& model, int link, const SetupOptions& options = {});
 
 // The anchor, support polygon and default stack for these roles. `restPose` (one value per degree
 // of freedom) replaces the zero pose as the posture target when given.
-RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::VectorXd& restPose = {});
+RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::VectorXd& restPose = {}, const SetupOptions& options = {});
+
+// The configuration of a named pose: the zero pose with the pose's joints set, clamped into the
+// limits. Joints the robot lacks are skipped (checkSrdf reports them).
+Eigen::VectorXd namedPoseConfiguration(const Model& model, const NamedPose& pose);
 
 // detectRoles, then the SRDF's roles (when `srdf` is not null) and buildSetup.
-RobotSetup setupRobot(const Model& model, const Srdf* srdf = nullptr);
+RobotSetup setupRobot(const Model& model, const Srdf* srdf = nullptr, const SetupOptions& options = {});
 
 // Roles and setup as JSON: {"kind", "roles": {"left_foot", ..., "feet": [...], "tools": [...]},
 // "support": [[x, y], ...], "anchor": {"link", "position", "orientation"}, "stack": {...}}
@@ -114,6 +127,10 @@ nlohmann::json setupToJson(const Model& model, const RobotSetup& setup);
 void applySetup(const Model& model, const RobotSetup& setup, Project& project);
 // The roles a project saved with applySetup (or edited since); an error when it has none.
 Result<RobotRoles> projectRoles(const Model& model, const Project& project);
+// The named poses a project saved with applySetup, and the one that is its rest pose (empty:
+// the zero pose); none when the project has no setup or they cannot be read.
+std::vector<NamedPose> projectNamedPoses(const Project& project);
+std::string projectRestPoseName(const Project& project);
 
 // Is the point (m, world x/y) inside the convex polygon, or within `tolerance` of it?
 bool insidePolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& point, double tolerance = 0.0);
