@@ -15,6 +15,7 @@
 #include <QComboBox>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QTemporaryDir>
 #include <QtTest>
 
 namespace test = marionette::test;
@@ -31,6 +32,8 @@ private slots:
     void dragKeepsFeetAndBalance();
     void mouseDragOfAHandKeepsTheFeet();
     void dialogEditsTheRoles();
+    void undoOfASetupRestoresTheRoles();
+    void namedPoseBecomesTheRestPose();
     void noticeListsEveryWarningWithoutBlocking();
 };
 
@@ -213,6 +216,117 @@ void TestRobotSetup::dialogEditsTheRoles()
     QVERIFY(!dialog.apply());
     QVERIFY(!dialog.roles().ok());
     QCOMPARE(QString::fromStdString(dialog.roles().error().reason), QString("the robot has no link 'NoSuchFoot'"));
+}
+
+void TestRobotSetup::undoOfASetupRestoresTheRoles()
+{
+    const auto document = openDocument(test::testDataPath("urdf/setup/biped.urdf"));
+    const Model& model = document->model();
+    auto savedLeftHand = [&](const Project& project) {
+        const auto roles = projectRoles(model, project);
+        return roles && roles->leftHand >= 0 ? QString::fromStdString(model.links[roles->leftHand].name) : QString();
+    };
+    auto savedFeet = [&](const Project& project) {
+        QStringList feet;
+        for (const ContactSurface& contact : project.contacts)
+            feet << QString::fromStdString(contact.link);
+        return feet;
+    };
+    QTemporaryDir dir;
+    const QString file = dir.filePath("biped.marionette");
+    {
+        // the SRDF's forearm becomes the hand, the right foot is no foot any more, the right sole the anchor
+        RobotSetupDialog dialog(*document);
+        dialog.combo("left_hand")->setCurrentText("LeftHand");
+        dialog.list("tools")->setText("LeftHand, RightHand");
+        dialog.combo("left_foot")->setCurrentText(QString::fromUtf8("—"));
+        dialog.list("feet")->setText("RightFoot");
+        dialog.combo("anchor")->setCurrentText("RightFoot");
+        QVERIFY(dialog.apply());
+    }
+    QCOMPARE(savedLeftHand(document->project()), QString("LeftHand"));
+    QCOMPARE(savedFeet(document->project()), QStringList{"RightFoot"});
+    QCOMPARE(model.links[document->anchorLink()].name, std::string("RightFoot"));
+
+    // one undo: the roles, the contacts, the anchor and the stack as they were
+    document->undoStack()->undo();
+    QCOMPARE(savedLeftHand(document->project()), QString("LeftForeArm"));
+    QCOMPARE(savedFeet(document->project()), (QStringList{"LeftFoot", "RightFoot"}));
+    QCOMPARE(model.links[document->anchorLink()].name, std::string("LeftFoot"));
+    QVERIFY(document->stack().find("right_foot"));
+    {
+        // the dialog opened now shows the old roles
+        RobotSetupDialog dialog(*document);
+        QCOMPARE(dialog.combo("left_hand")->currentText(), QString("LeftForeArm"));
+        QCOMPARE(dialog.list("feet")->text(), QString("LeftFoot, RightFoot"));
+        QCOMPARE(dialog.combo("anchor")->currentText(), QString("LeftFoot"));
+    }
+    // and the project saved after the undo holds them
+    QVERIFY(!document->save(file));
+    const auto loaded = loadProject(file.toStdString());
+    QVERIFY2(loaded.ok(), loaded.ok() ? "" : loaded.error().message().c_str());
+    QCOMPARE(savedLeftHand(loaded->project), QString("LeftForeArm"));
+    QCOMPARE(savedFeet(loaded->project), (QStringList{"LeftFoot", "RightFoot"}));
+
+    // redo applies the edited roles again
+    document->undoStack()->redo();
+    QCOMPARE(savedLeftHand(document->project()), QString("LeftHand"));
+    QCOMPARE(savedFeet(document->project()), QStringList{"RightFoot"});
+    QCOMPARE(model.links[document->anchorLink()].name, std::string("RightFoot"));
+    QVERIFY(!document->stack().find("right_foot"));
+}
+
+void TestRobotSetup::namedPoseBecomesTheRestPose()
+{
+    const auto document = openDocument(test::testDataPath("urdf/setup/biped.urdf"));
+    const Model& model = document->model();
+    const Eigen::VectorXd zero = document->authoredStack().find("rest")->restPose;
+    QCOMPARE(zero.size(), model.dofCount());
+    QCOMPARE(zero.cwiseAbs().sum(), 0.0);
+    QTemporaryDir dir;
+    const QString file = dir.filePath("biped.marionette");
+    {
+        // biped.srdf names two poses: both offered after the zero pose
+        RobotSetupDialog dialog(*document);
+        QComboBox* rest = dialog.combo("rest");
+        QVERIFY(rest);
+        QStringList offered;
+        for (int i = 0; i < rest->count(); ++i)
+            offered << rest->itemText(i);
+        QCOMPARE(offered, (QStringList{"Zero pose / URDF", "arms_forward", "left_arm_bent"}));
+        QCOMPARE(rest->currentText(), QString("Zero pose / URDF"));
+        const int entries = document->undoStack()->count();
+        rest->setCurrentText("left_arm_bent");
+        QVERIFY(dialog.apply());
+        QCOMPARE(document->undoStack()->count(), entries + 1);
+    }
+    // the rest task pulls toward the named state's values (rad), every other joint at zero
+    auto restTarget = [&](const TaskStack& stack, const char* joint) { return stack.find("rest")->restPose[model.findDof(joint)]; };
+    QCOMPARE(restTarget(document->authoredStack(), "LeftShoulderPitch"), -0.4);
+    QCOMPARE(restTarget(document->authoredStack(), "LeftShoulderRoll"), 0.3);
+    QCOMPARE(restTarget(document->authoredStack(), "LeftElbow"), -0.8);
+    QCOMPARE(document->authoredStack().find("rest")->restPose.cwiseAbs().sum(), 1.5);
+    // the robot is shown in it: the left elbow bent
+    QVERIFY2(document->configuration()[model.findDof("LeftElbow")] < -0.4, qPrintable(QString::number(document->configuration()[model.findDof("LeftElbow")])));
+
+    // saved in the project, and offered again when it is opened
+    QVERIFY(!document->save(file));
+    {
+        const auto reopened = openDocument(file.toStdString());
+        QCOMPARE(restTarget(reopened->authoredStack(), "LeftElbow"), -0.8);
+        QCOMPARE(restTarget(reopened->authoredStack(), "LeftShoulderPitch"), -0.4);
+        QCOMPARE(projectRestPoseName(reopened->project()), std::string("left_arm_bent"));
+        RobotSetupDialog dialog(*reopened);
+        QCOMPARE(dialog.combo("rest")->currentText(), QString("left_arm_bent"));
+        QCOMPARE(dialog.combo("rest")->count(), 3);
+    }
+
+    // undo: the zero pose again
+    document->undoStack()->undo();
+    QCOMPARE(document->authoredStack().find("rest")->restPose, zero);
+    QCOMPARE(projectRestPoseName(document->project()), std::string());
+    RobotSetupDialog dialog(*document);
+    QCOMPARE(dialog.combo("rest")->currentText(), QString("Zero pose / URDF"));
 }
 
 void TestRobotSetup::noticeListsEveryWarningWithoutBlocking()

@@ -3,6 +3,7 @@
 #include "documentinternal.hpp"
 
 #include <marionette/bake.hpp>
+#include <marionette/render/meshpoints.hpp>
 #include <marionette/srdf.hpp>
 #include <marionette/urdf.hpp>
 
@@ -11,6 +12,7 @@
 #include <QUndoCommand>
 
 #include <atomic>
+#include <map>
 
 #include <algorithm>
 #include <cmath>
@@ -60,6 +62,44 @@ private:
     int m_dragId;
 };
 
+// A robot setup also replaces the saved roles and the feet's contact surfaces, which no other
+// edit touches: this command holds them beside the state, so that other snapshots stay without them.
+class RobotSetupCommand final : public QUndoCommand {
+public:
+    struct Roles {
+        nlohmann::json setup; // the project's "setup" member; null when it had none
+        std::vector<ContactSurface> contacts;
+    };
+
+    RobotSetupCommand(Document& document, const QString& text, DocumentState before, DocumentState after, Roles rolesBefore, Roles rolesAfter)
+        : QUndoCommand(text)
+        , m_document(document)
+        , m_before(std::move(before))
+        , m_after(std::move(after))
+        , m_rolesBefore(std::move(rolesBefore))
+        , m_rolesAfter(std::move(rolesAfter))
+    {
+    }
+
+    // the roles first: the state's signals redraw the support polygon from the contacts
+    void undo() override
+    {
+        m_document.applySetupRoles(m_rolesBefore.setup, m_rolesBefore.contacts);
+        m_document.applyState(m_before);
+    }
+    void redo() override
+    {
+        m_document.applySetupRoles(m_rolesAfter.setup, m_rolesAfter.contacts);
+        m_document.applyState(m_after);
+    }
+
+private:
+    Document& m_document;
+    DocumentState m_before;
+    DocumentState m_after;
+    Roles m_rolesBefore;
+    Roles m_rolesAfter;
+};
 
 } // namespace
 
@@ -97,7 +137,7 @@ Result<std::unique_ptr<Document>> Document::open(const QString& path, const QStr
                 bound.warnings.push_back(read.error());
             }
         }
-        const RobotSetup setup = setupRobot(*loaded->model, srdf ? &*srdf : nullptr);
+        const RobotSetup setup = setupRobot(*loaded->model, srdf ? &*srdf : nullptr, setupOptions());
         applySetup(*loaded->model, setup, bound.project);
         bound.warnings.insert(bound.warnings.end(), setup.warnings.begin(), setup.warnings.end());
         return std::unique_ptr<Document>(new Document(std::move(bound), QString()));
@@ -337,14 +377,39 @@ void Document::applyRobotSetup(const RobotSetup& setup)
 {
     Project withSetup = m_project;
     applySetup(*m_model, setup, withSetup);
-    m_project.extra["setup"] = withSetup.extra["setup"];
-    m_project.contacts = withSetup.contacts;
+    RobotSetupCommand::Roles before{m_project.extra.contains("setup") ? m_project.extra["setup"] : nlohmann::json(), m_project.contacts};
+    RobotSetupCommand::Roles after{withSetup.extra["setup"], withSetup.contacts};
     DocumentState next = state();
     next.stack = withSetup.stack;
     next.anchorLink = withSetup.anchorLink;
     next.anchorInWorld = withSetup.anchorInWorld;
     next.q = setup.restPose;
-    pushState(tr("Robot setup"), solvedState(std::move(next)));
+    // the shown stack is the new one: the solve below holds its feet and balance
+    next.shown = withSetup.stack.stack;
+    m_undo.push(new RobotSetupCommand(*this, tr("Robot setup"), state(), solvedState(std::move(next)), std::move(before), std::move(after)));
+}
+
+SetupOptions Document::setupOptions()
+{
+    // each file read once per options object: the setup dialog asks again on every edit of a role
+    auto cache = std::make_shared<std::map<std::string, Result<std::vector<Eigen::Vector3d>>>>();
+    SetupOptions options;
+    options.readMesh = [cache, read = render::meshPointsReader()](const std::string& path) {
+        auto found = cache->find(path);
+        if (found == cache->end())
+            found = cache->emplace(path, read(path)).first;
+        return found->second;
+    };
+    return options;
+}
+
+void Document::applySetupRoles(const nlohmann::json& setup, const std::vector<ContactSurface>& contacts)
+{
+    if (setup.is_null())
+        m_project.extra.erase("setup");
+    else
+        m_project.extra["setup"] = setup;
+    m_project.contacts = contacts;
 }
 
 DocumentState Document::solvedState(DocumentState state)

@@ -4,6 +4,8 @@
 
 #include "marionette/editor/document.hpp"
 
+#include <marionette/srdf.hpp>
+
 #include <marionette/render/camera.hpp>
 #include <marionette/render/meshcache.hpp>
 #include <marionette/render/offscreen.hpp>
@@ -26,6 +28,7 @@ namespace marionette::editor {
 namespace {
 
 const QString kNone = QStringLiteral("—");
+const QString kZeroPose = QStringLiteral("Zero pose / URDF");
 
 // the role colours of the preview (RGBA)
 const Eigen::Vector4f kFootColor(0.2f, 0.85f, 0.35f, 1.0f);
@@ -46,7 +49,7 @@ QString joinLinks(const Model& model, const std::vector<int>& links)
 } // namespace
 
 RobotSetupDialog::RobotSetupDialog(Document& document, QWidget* parent)
-    : QDialog(parent), m_document(document), m_cache(std::make_unique<render::MeshCache>())
+    : QDialog(parent), m_document(document), m_setupOptions(Document::setupOptions()), m_cache(std::make_unique<render::MeshCache>())
 {
     setWindowTitle(tr("Robot setup"));
     setObjectName(QStringLiteral("RobotSetupDialog"));
@@ -75,6 +78,24 @@ RobotSetupDialog::RobotSetupDialog(Document& document, QWidget* parent)
     addCombo(QStringLiteral("left_hand"), tr("Left hand"), links);
     addCombo(QStringLiteral("right_hand"), tr("Right hand"), links);
     addCombo(QStringLiteral("anchor"), tr("Anchor foot"), links);
+    // the rest pose: the zero pose, or a named pose of the SRDF (saved with the project, else
+    // read from the SRDF beside the URDF)
+    m_namedPoses = projectNamedPoses(document.project());
+    if (m_namedPoses.empty() && !model.sourcePath.empty()) {
+        if (const std::string srdfPath = findSrdfBeside(model.sourcePath); !srdfPath.empty())
+            if (const auto srdf = readSrdfFile(srdfPath))
+                for (const auto& state : srdf->groupStates)
+                    m_namedPoses.push_back(NamedPose{state.name, state.joints});
+    }
+    QStringList restPoses{kZeroPose};
+    for (const NamedPose& pose : m_namedPoses)
+        restPoses << QString::fromStdString(pose.name);
+    addCombo(QStringLiteral("rest"), tr("Rest pose"), restPoses);
+    combo(QStringLiteral("rest"))->setToolTip(tr("The posture the rest task pulls toward: the URDF's zero pose or a named pose of the SRDF"));
+    if (const QString saved = QString::fromStdString(projectRestPoseName(document.project())); restPoses.contains(saved)) {
+        const QSignalBlocker quiet(combo(QStringLiteral("rest"))); // nothing to redraw yet
+        combo(QStringLiteral("rest"))->setCurrentText(saved);
+    }
     m_feet = new QLineEdit(this);
     m_feet->setObjectName(QStringLiteral("feet"));
     m_feet->setToolTip(tr("Every link that stands on the ground, comma-separated"));
@@ -92,7 +113,7 @@ RobotSetupDialog::RobotSetupDialog(Document& document, QWidget* parent)
     auto* left = new QVBoxLayout;
     left->addLayout(form);
     auto* detect = new QPushButton(tr("Detect Again"), this);
-    connect(detect, &QPushButton::clicked, this, [this] { setRoles(detectRoles(m_document.model())); });
+    connect(detect, &QPushButton::clicked, this, [this] { setRoles(detectRoles(m_document.model(), m_setupOptions)); });
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Apply | QDialogButtonBox::Cancel, this);
     buttons->addButton(detect, QDialogButtonBox::ResetRole);
     connect(buttons->button(QDialogButtonBox::Apply), &QPushButton::clicked, this, [this] {
@@ -110,7 +131,7 @@ RobotSetupDialog::RobotSetupDialog(Document& document, QWidget* parent)
 
     // the saved roles, else a fresh detection
     auto saved = projectRoles(model, document.project());
-    setRoles(saved ? saved.value() : detectRoles(model));
+    setRoles(saved ? saved.value() : detectRoles(model, m_setupOptions));
 }
 
 RobotSetupDialog::~RobotSetupDialog() = default;
@@ -191,7 +212,7 @@ Result<RobotRoles> RobotSetupDialog::roles() const
         if (const int link = linkOf(role); link >= 0 && std::find(footLinks.begin(), footLinks.end(), link) == footLinks.end())
             footLinks.push_back(link);
     for (const int link : footLinks)
-        roles.feet.push_back(footOfLink(model, link));
+        roles.feet.push_back(footOfLink(model, link, m_setupOptions));
     auto indexOf = [&](int link) {
         for (int i = 0; i < int(roles.feet.size()); ++i)
             if (roles.feet[i].link == link)
@@ -215,8 +236,20 @@ bool RobotSetupDialog::apply()
         m_status->setText(QString::fromStdString(edited.error().message()));
         return false;
     }
-    m_document.applyRobotSetup(buildSetup(m_document.model(), edited.value()));
+    m_document.applyRobotSetup(setupOf(edited.value()));
     return true;
+}
+
+RobotSetup RobotSetupDialog::setupOf(const RobotRoles& roles) const
+{
+    const Model& model = m_document.model();
+    const int chosen = combo(QStringLiteral("rest"))->currentIndex() - 1; // the first entry is the zero pose
+    const bool named = chosen >= 0 && chosen < int(m_namedPoses.size());
+    RobotSetup setup = buildSetup(model, roles, named ? namedPoseConfiguration(model, m_namedPoses[chosen]) : Eigen::VectorXd(), m_setupOptions);
+    setup.namedPoses = m_namedPoses;
+    if (named)
+        setup.restPoseName = m_namedPoses[chosen].name;
+    return setup;
 }
 
 void RobotSetupDialog::redraw()
@@ -226,7 +259,7 @@ void RobotSetupDialog::redraw()
     if (!edited)
         return;
     const Model& model = m_document.model();
-    const RobotSetup setup = buildSetup(model, edited.value());
+    const RobotSetup setup = setupOf(edited.value());
     KinematicsData data(model);
     forwardKinematics(model, data, setup.restPose);
     placeInWorld(model, data, setup.anchor);

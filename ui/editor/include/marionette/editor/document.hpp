@@ -160,6 +160,10 @@ public:
     // Replaces the anchor, its placement, the stack (loop closures kept) and the pose by a robot
     // setup (engine/setup.hpp), as one undo entry; the roles are saved with the project.
     void applyRobotSetup(const RobotSetup& setup);
+    // How the automatic setup reads the robot's meshes (every format the renderer reads), so that
+    // feet made of COLLADA or OBJ meshes get their soles' polygons; each file is read once per
+    // options object.
+    static SetupOptions setupOptions();
 
     // Sets one joint value (forward kinematics); with `resolve` the stack is solved again so
     // that pinned tasks hold, with the joint kept as set where the stack allows.
@@ -233,6 +237,9 @@ public:
     // The document's state now / applies one (used by the undo commands).
     DocumentState state() const;
     void applyState(const DocumentState& state);
+    // The saved roles (the project's "setup" member, erased when null) and the feet's contact
+    // surfaces; the robot setup's undo command calls it before applyState.
+    void applySetupRoles(const nlohmann::json& setup, const std::vector<ContactSurface>& contacts);
 
     // The world position of a point on a link now, and the inverse for a base link.
     Eigen::Vector3d worldPoint(int link, const Eigen::Vector3d& pointInLink) const;

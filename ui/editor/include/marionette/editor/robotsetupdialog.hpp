@@ -2,9 +2,10 @@
 // The Robot setup dialog and the notice shown after opening a robot.
 //
 // RobotSetupDialog shows what the automatic setup found (engine/setup.hpp): the kind, each role as
-// a link that can be changed, the feet and tools, and the robot drawn with the roles marked (feet
-// green with the support polygon, hands orange, head blue, trunk violet). Apply rebuilds the
-// anchor and the default stack from the edited roles as one undo entry (Document::applyRobotSetup).
+// a link that can be changed, the feet and tools, the rest pose (the zero pose or a named pose of
+// the SRDF) and the robot drawn at it with the roles marked (feet green with the support polygon,
+// hands orange, head blue, trunk violet). Apply rebuilds the anchor and the default stack from the
+// edited roles and rest pose as one undo entry (Document::applyRobotSetup), roles included.
 //
 // RobotNotice lists every warning of the robot (unresolved meshes with the reason, ignored mimics,
 // limits without bounds, missing inertials...) without blocking: the robot is already drawn, with
@@ -45,7 +46,8 @@ public:
     // Puts roles into the widgets (tests set them the way a user would).
     void setRoles(const RobotRoles& roles);
     // The combo of a role: "kind", "trunk", "head", "left_foot", "right_foot", "left_hand",
-    // "right_hand", "anchor"; the line edits "feet" and "tools" hold comma-separated link names.
+    // "right_hand", "anchor", "rest" (the rest pose: "Zero pose / URDF" or a named pose of the
+    // SRDF); the line edits "feet" and "tools" hold comma-separated link names.
     QComboBox* combo(const QString& role) const;
     QLineEdit* list(const QString& role) const;
     // The picture of the robot with its roles, as last drawn.
@@ -57,9 +59,13 @@ public:
 
 private:
     void redraw();
+    // The setup the roles and the chosen rest pose give.
+    RobotSetup setupOf(const RobotRoles& roles) const;
 
     Document& m_document;
+    SetupOptions m_setupOptions; // the robot's meshes, read once for every redraw
     std::vector<std::pair<QString, QComboBox*>> m_combos;
+    std::vector<NamedPose> m_namedPoses; // offered as rest poses, in the SRDF's order
     QLineEdit* m_feet = nullptr;
     QLineEdit* m_tools = nullptr;
     QLabel* m_picture = nullptr;
