@@ -4,6 +4,7 @@
 
 #include "clirunner.hpp"
 #include "requireshared.hpp"
+#include "standingcheck.hpp"
 #include "testsupport.hpp"
 
 #include <marionette/kinematics.hpp>
@@ -167,6 +168,17 @@ void TestCliSetup::handDragKeepsFeet()
     std::vector<Eigen::Vector2d> support;
     for (const auto& p : setup["support"])
         support.emplace_back(p[0].get<double>(), p[1].get<double>());
+    // the feet as `setup` prints them: the sole frame, the sole point in it and whether it is flat
+    std::vector<Foot> feet;
+    for (const auto& contact : setup["roles"]["contacts"]) {
+        Foot foot;
+        foot.link = model.findLink(contact["link"].get<std::string>());
+        QVERIFY(foot.link >= 0);
+        foot.soleInLink = Eigen::Vector3d(contact["sole"][0].get<double>(), contact["sole"][1].get<double>(), contact["sole"][2].get<double>());
+        foot.flat = contact["flat"].get<bool>();
+        feet.push_back(foot);
+    }
+    QVERIFY(!feet.empty());
 
     // the feet (sole frames) in the world before any drag, at the rest pose the stack starts from
     auto placeFeet = [&](const json& configuration) {
@@ -221,18 +233,8 @@ void TestCliSetup::handDragKeepsFeet()
                 const json out = parse(run.out);
                 const KinematicsData after = placeFeet(out["configuration"]);
                 const QString row = QString("%1 %2 %3 cm").arg(QString::fromStdString(id)).arg("xyz"[axis]).arg(step * 100);
-                for (const auto& contact : setup["roles"]["contacts"]) {
-                    const int link = model.findLink(contact["link"].get<std::string>());
-                    const Eigen::Vector3d sole(contact["sole"][0].get<double>(), contact["sole"][1].get<double>(), contact["sole"][2].get<double>());
-                    const double moved = (after.linkInWorld[link] * sole - before.linkInWorld[link] * sole).norm();
-                    QVERIFY2(moved < 1e-6, qPrintable(row + QString(": %1 moved %2 m").arg(QString::fromStdString(model.links[link].name)).arg(moved)));
-                    if (contact["flat"].get<bool>()) {
-                        const double turned = Eigen::AngleAxisd(before.linkInWorld[link].linear().transpose() * after.linkInWorld[link].linear()).angle();
-                        QVERIFY2(turned < 1e-6, qPrintable(row + QString(": %1 turned %2 rad").arg(QString::fromStdString(model.links[link].name)).arg(turned)));
-                    }
-                }
-                const Eigen::Vector3d com = after.linkInWorld[0] * centerOfMass(model, after, 0);
-                QVERIFY2(insidePolygon(support, com.head<2>(), 1e-6), qPrintable(row + QString(": centre of mass at %1 %2 m").arg(com.x()).arg(com.y())));
+                const QString failure = test::standingFailure(model, feet, support, before, after);
+                QVERIFY2(failure.isEmpty(), qPrintable(row + ": " + failure));
             }
         }
     }

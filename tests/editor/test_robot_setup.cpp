@@ -4,6 +4,7 @@
 
 #include "dialogs.hpp"
 #include "requireshared.hpp"
+#include "standingcheck.hpp"
 #include "testsupport.hpp"
 
 #include <marionette/editor/document.hpp>
@@ -117,9 +118,7 @@ void TestRobotSetup::dragKeepsFeetAndBalance()
     if (dragged.empty())
         dragged.push_back("trunk");
     QVERIFY(document->stack().find(dragged.front()));
-    std::vector<Eigen::Isometry3d> feet;
-    for (const Foot& foot : roles->feet)
-        feet.push_back(document->linkInWorld(foot.link));
+    const KinematicsData before = document->kinematics();
     for (const std::string& id : dragged) {
         for (int axis = 0; axis < 3; ++axis) {
             for (const double step : {0.05, -0.05}) {
@@ -129,17 +128,8 @@ void TestRobotSetup::dragKeepsFeetAndBalance()
                 for (int k = 1; k <= 10; ++k)
                     document->moveTarget(id, start.targetPosition + base.linear().transpose() * (k * step / 10 * Eigen::Vector3d::Unit(axis)));
                 const QString row = QString("%1 %2 %3 cm").arg(QString::fromStdString(id)).arg("xyz"[axis]).arg(step * 100);
-                for (std::size_t i = 0; i < feet.size(); ++i) {
-                    const Foot& foot = roles->feet[i];
-                    const Eigen::Isometry3d now = document->linkInWorld(foot.link);
-                    const double moved = (now * foot.soleInLink - feet[i] * foot.soleInLink).norm();
-                    const double turned = Eigen::AngleAxisd(feet[i].linear().transpose() * now.linear()).angle();
-                    QVERIFY2(moved < 1e-6, qPrintable(row + QString(": %1 moved %2 m").arg(QString::fromStdString(model.links[foot.link].name)).arg(moved)));
-                    if (foot.flat)
-                        QVERIFY2(turned < 1e-6, qPrintable(row + QString(": %1 turned %2 rad").arg(QString::fromStdString(model.links[foot.link].name)).arg(turned)));
-                }
-                const Eigen::Vector3d com = document->linkInWorld(0) * centerOfMass(model, document->kinematics(), 0);
-                QVERIFY2(insidePolygon(support, com.head<2>(), 1e-6), qPrintable(row + QString(": centre of mass at %1 %2 m").arg(com.x()).arg(com.y())));
+                const QString failure = test::standingFailure(model, roles->feet, support, before, document->kinematics());
+                QVERIFY2(failure.isEmpty(), qPrintable(row + ": " + failure));
                 for (int k = 1; k <= 10; ++k) // each move is an entry: back to the start
                     document->undoStack()->undo();
                 QVERIFY(document->stack().find(id)->targetPosition.isApprox(start.targetPosition, 1e-12));

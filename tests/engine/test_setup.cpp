@@ -3,6 +3,7 @@
 // the support polygon while a hand (or the trunk) is dragged. SRDF roles win; xacro runs.
 
 #include "requireshared.hpp"
+#include "standingcheck.hpp"
 #include "testsupport.hpp"
 
 #include <marionette/kinematics.hpp>
@@ -259,18 +260,8 @@ void TestSetup::draggingKeepsFeetAndBalance()
                 forwardKinematics(*model, after, solved->q);
                 placeInWorld(*model, after, setup.anchor);
                 const QString row = QString("%1 %2 %3 cm").arg(QString::fromStdString(id)).arg("xyz"[axis]).arg(step * 100);
-                for (const Foot& foot : setup.roles.feet) {
-                    const Eigen::Isometry3d was = before.linkInWorld[foot.link];
-                    const Eigen::Isometry3d is = after.linkInWorld[foot.link];
-                    const double moved_m = (is * foot.soleInLink - was * foot.soleInLink).norm();
-                    const double turned = Eigen::AngleAxisd(was.linear().transpose() * is.linear()).angle();
-                    QVERIFY2(moved_m < 1e-6, qPrintable(row + QString(": %1 moved %2 m").arg(linkName(*model, foot.link)).arg(moved_m)));
-                    if (foot.flat)
-                        QVERIFY2(turned < 1e-6, qPrintable(row + QString(": %1 turned %2 rad").arg(linkName(*model, foot.link)).arg(turned)));
-                }
-                const Eigen::Vector3d com = after.linkInWorld[0] * centerOfMass(*model, after, 0);
-                QVERIFY2(insidePolygon(setup.supportPolygon, com.head<2>(), 1e-6),
-                         qPrintable(row + QString(": centre of mass at %1 %2 m").arg(com.x()).arg(com.y())));
+                const QString failure = test::standingFailure(*model, setup.roles.feet, setup.supportPolygon, before, after);
+                QVERIFY2(failure.isEmpty(), qPrintable(row + ": " + failure));
                 if (id == "trunk")
                     continue; // the trunk of a quadruped has one free direction once its feet and balance are held
                 // and the hand did move toward its target
