@@ -29,7 +29,11 @@ add_library(marionette_editor STATIC
   src/mainwindow.cpp
   src/support.cpp
   src/analysis.cpp
-  src/timeline.cpp
+  src/playback.cpp
+  src/timelineview.cpp
+  src/timelinepanel.cpp
+  include/marionette/editor/wording.hpp
+  src/wording.cpp
   src/curves.cpp
   src/exportdialog.cpp
   src/autosave.cpp
