@@ -34,6 +34,8 @@ add_library(marionette_editor STATIC
   src/timelinepanel.cpp
   include/marionette/editor/wording.hpp
   src/wording.cpp
+  src/flowlayout.hpp
+  src/flowlayout.cpp
   src/curves.cpp
   src/exportdialog.cpp
   src/autosave.cpp

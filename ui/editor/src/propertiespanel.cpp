@@ -2,6 +2,7 @@
 #include "marionette/editor/panels.hpp"
 
 #include "marionette/editor/document.hpp"
+#include "marionette/editor/wording.hpp"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -173,7 +174,7 @@ void PropertiesPanel::refresh()
         }
         if (const Task* task = m_document->stack().find(m_document->selectedTask())) {
             QString text = tr("%1 (%2), level %3\nseen from %4")
-                               .arg(QString::fromStdString(task->id), QString::fromStdString(std::string(toString(task->kind))))
+                               .arg(QString::fromStdString(task->name.empty() ? task->id : task->name), taskKindName(task->kind))
                                .arg(task->level)
                                .arg(QString::fromStdString(model.links[task->base].name));
             if (task->kind == TaskKind::Position || task->kind == TaskKind::Pose || task->kind == TaskKind::CenterOfMass)

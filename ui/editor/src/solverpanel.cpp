@@ -2,29 +2,10 @@
 #include "marionette/editor/panels.hpp"
 
 #include "marionette/editor/document.hpp"
+#include "marionette/editor/wording.hpp"
 
-#include <QCheckBox>
-#include <QComboBox>
-#include <QDoubleSpinBox>
-#include <QDropEvent>
-#include <QFormLayout>
-#include <QHBoxLayout>
-#include <QHeaderView>
-#include <QInputDialog>
 #include <QLabel>
-#include <QMenu>
-#include <QMimeData>
-#include <QPushButton>
-#include <QSignalBlocker>
-#include <QSlider>
-#include <QTableWidget>
-#include <QToolButton>
 #include <QVBoxLayout>
-
-#include <algorithm>
-#include <cmath>
-#include <map>
-#include <set>
 
 namespace marionette::editor {
 
@@ -59,22 +40,28 @@ void SolverPanel::refresh()
         return;
     }
     const SolveResult& result = *m_document->lastSolve();
-    QString text = tr("<b>%1</b><br>%2 iterations, %3 ms")
-                       .arg(QString::fromStdString(std::string(toString(result.status))))
-                       .arg(result.iterations)
+    const TaskStack& stack = m_document->stack();
+    const Model& model = m_document->model();
+    QString text = tr("<b>%1</b><br>%n iteration(s), %2 ms", nullptr, result.iterations)
+                       .arg(solveSummary(result, stack, model).toHtmlEscaped())
                        .arg(result.timeMs, 0, 'f', 2);
+    // a level's rank defect is news only where it keeps one of its tasks from its target
     for (const LevelReport& level : result.levels) {
-        text += tr("<br>level %1: rank %2 of %3, defect %4").arg(level.level).arg(level.rank).arg(level.rows).arg(level.rankDefect, 0, 'f', 2);
-        if (level.rankDefect > 0.5)
-            text += tr(" <span style='color:#e68c28'>near singular</span>");
+        text += tr("<br>level %1: rank %2 of %3").arg(level.level).arg(level.rank).arg(level.rows);
+        if (defectMatters(level, result, stack))
+            text += tr(" <span style='color:#e68c28'>too few free directions for its tasks</span>");
     }
-    for (const TaskReport& task : result.tasks) {
-        const bool reached = task.residual < 1e-3;
-        text += tr("<br>%1%2: %3%4")
-                    .arg(reached ? QString() : QStringLiteral("<span style='color:#e6503c'>"))
-                    .arg(QString::fromStdString(task.id))
-                    .arg(task.residual, 0, 'g', 3)
-                    .arg(reached ? QString() : tr(" (not reached)</span>"));
+    for (const TaskReport& report : result.tasks) {
+        const Task* task = stack.find(report.id);
+        if (!task)
+            continue;
+        const QString name = QString::fromStdString(task->name.empty() ? task->id : task->name).toHtmlEscaped();
+        if (task->kind == TaskKind::Posture)
+            text += tr("<br>%1: gives way where the tasks above need it").arg(name);
+        else if (taskMissed(*task, report))
+            text += tr("<br><span style='color:#e6503c'>%1: %2 short of its target</span>").arg(name, residualText(*task, model, report.residual));
+        else
+            text += tr("<br>%1: met").arg(name);
     }
     m_label->setText(text);
 }

@@ -2,6 +2,7 @@
 #include "marionette/editor/panels.hpp"
 
 #include "marionette/editor/document.hpp"
+#include "marionette/editor/wording.hpp"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -38,14 +39,14 @@ int displayLevel(const Task& task) { return task.kind == TaskKind::LoopClosure ?
 
 QString taskLabel(const Task& task) { return QString::fromStdString(task.name.empty() ? task.id : task.name); }
 
-QString residualText(const Document& document, const std::string& id)
+const TaskReport* reportOf(const Document& document, const std::string& id)
 {
     if (!document.lastSolve())
-        return {};
+        return nullptr;
     for (const TaskReport& report : document.lastSolve()->tasks)
         if (report.id == id)
-            return QString::number(report.residual, 'g', 3);
-    return {};
+            return &report;
+    return nullptr;
 }
 
 } // namespace
@@ -57,9 +58,12 @@ TaskTree::TaskTree(QWidget* parent) : QTreeWidget(parent)
 {
     setColumnCount(4);
     setHeaderLabels({tr("Task"), tr("Kind"), tr("Weight"), tr("Residual")});
-    header()->setSectionResizeMode(0, QHeaderView::Stretch);
-    for (int column = 1; column < 4; ++column)
+    // the names are what tells l_hand from r_hand: their column fits them, the others take the rest
+    // (a narrow dock scrolls sideways rather than cut a name)
+    for (int column = 0; column < 4; ++column)
         header()->setSectionResizeMode(column, QHeaderView::ResizeToContents);
+    header()->setStretchLastSection(true);
+    setTextElideMode(Qt::ElideMiddle);
     // DragDrop rather than InternalMove: the drop is ours to interpret (dropEvent), and drops
     // from elsewhere are refused there
     setDragDropMode(QAbstractItemView::DragDrop);
@@ -209,10 +213,14 @@ void TaskTree::updateRows()
         group->setForeground(0, palette().color(QPalette::Text));
         group->setToolTip(0, QString());
         if (const auto report = reports.find(level); report != reports.end() && !empty) {
-            text += tr(" · rank %1 of %2 · defect %3").arg(report->second->rank).arg(report->second->rows).arg(report->second->rankDefect, 0, 'f', 2);
-            if (report->second->rankDefect > 0.5 && level != LoopLevel) {
+            const LevelReport& levelReport = *report->second;
+            text += tr(" · rank %1 of %2").arg(levelReport.rank).arg(levelReport.rows);
+            // a rank below the rows is news only where it keeps a task of the level from its target
+            if (level != LoopLevel && defectMatters(levelReport, *document.lastSolve(), document.stack())) {
                 group->setForeground(0, QColor(230, 140, 40));
-                group->setToolTip(0, tr("This level is near singular: its tasks cannot all be met at once."));
+                group->setToolTip(0, tr("The levels above leave this level too few free directions: its tasks cannot all be met at once."));
+            } else if (levelReport.rank < levelReport.rows) {
+                group->setToolTip(0, tr("This level works in the directions the levels above leave free; its tasks are met as far as they need."));
             }
         }
         group->setText(0, text);
@@ -223,15 +231,19 @@ void TaskTree::updateRows()
         const bool changed = std::find(unkeyed.begin(), unkeyed.end(), task.id) != unkeyed.end();
         item->setText(0, changed ? tr("%1 ◇ unkeyed").arg(taskLabel(task)) : taskLabel(task));
         item->setForeground(0, changed ? QColor(230, 140, 40) : palette().color(QPalette::Text));
-        item->setToolTip(0, changed ? tr("Changed but not keyed: K keys it; it goes when the time changes") : QString());
-        item->setText(1, QString::fromStdString(std::string(toString(task.kind))));
+        const QString full = tr("%1 (%2 on level %3)").arg(taskLabel(task), taskKindName(task.kind)).arg(task.level);
+        item->setToolTip(0, changed ? tr("%1: changed but not keyed; K keys it, it goes when the time changes").arg(full) : full);
+        item->setText(1, taskKindName(task.kind));
         item->setText(2, QString::number(task.weight, 'g', 3));
-        item->setText(3, residualText(document, task.id));
+        const TaskReport* report = reportOf(document, task.id);
+        const Model& model = document.model();
+        const bool missed = report && taskMissed(task, *report);
+        item->setText(3, !report ? QString() : task.kind == TaskKind::Posture ? tr("gives way") : missed ? residualText(task, model, report->residual) : tr("met"));
         item->setCheckState(0, task.enabled ? Qt::Checked : Qt::Unchecked);
-        const QString residual = item->text(3);
-        const bool missed = !residual.isEmpty() && residual.toDouble() > 1e-3 && task.enabled;
         item->setForeground(3, missed ? QColor(230, 80, 60) : palette().color(QPalette::Text));
-        item->setToolTip(3, missed ? tr("The target is not reached: out of reach, or held back by a more important task or a joint limit.") : QString());
+        item->setToolTip(3, missed ? tr("%1 short of its target: out of reach, or held back by a more important task or a joint limit.")
+                                         .arg(residualText(task, model, report->residual))
+                                   : QString());
     }
     m_rebuilding = false;
 }
@@ -378,7 +390,7 @@ void TaskPanel::addTask(int kindValue, bool interactive)
     case TaskKind::AxisAlignment:
         task.level = 3;
         task.id = std::string(toString(kind)) + "_" + model.links[link].name;
-        task.name = QStringLiteral("%1 %2").arg(QString::fromStdString(std::string(toString(kind))), linkName).toStdString();
+        task.name = QStringLiteral("%1 %2").arg(taskKindName(kind), linkName).toStdString();
         break;
     case TaskKind::CenterOfMass:
         task.level = 2;

@@ -6,6 +6,8 @@
 #include "marionette/editor/document.hpp"
 #include "marionette/editor/wording.hpp"
 
+#include "flowlayout.hpp"
+
 #include <marionette/solver.hpp>
 
 #include <QCheckBox>
@@ -17,8 +19,9 @@
 #include <QLabel>
 #include <QMenu>
 #include <QProgressDialog>
+#include <QResizeEvent>
 #include <QStyle>
-#include <QToolBar>
+#include <QAction>
 #include <QToolButton>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
@@ -36,36 +39,51 @@ TimelinePanel::TimelinePanel(QWidget* parent) : QWidget(parent), m_playback(new 
     m_view->setPlayback(m_playback);
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(4, 2, 4, 2);
-    // a tool bar: what does not fit a narrow dock goes behind its extension button
-    auto* bar = new QToolBar(this);
-    bar->setIconSize(QSize(16, 16));
-    bar->setToolButtonStyle(Qt::ToolButtonIconOnly);
-    layout->addWidget(bar);
+    layout->setSpacing(2);
+    // the controls in groups that wrap onto a second row in a narrow dock: all of them stay in view
+    m_controls = new QWidget(this);
+    m_controls->setObjectName(QStringLiteral("timelineControls"));
+    m_flow = new FlowLayout(m_controls, 8);
+    layout->addWidget(m_controls);
     layout->addWidget(m_view, 1);
 
-    const auto button = [this, bar](const QString& text, const QString& tip, QStyle::StandardPixmap icon, auto&& slot) {
+    const auto group = [this] {
+        auto* box = new QWidget(m_controls);
+        auto* row = new QHBoxLayout(box);
+        row->setContentsMargins(0, 0, 0, 0);
+        row->setSpacing(2);
+        m_flow->addWidget(box);
+        return row;
+    };
+    const auto button = [this](QHBoxLayout* row, const QString& text, const QString& tip, QStyle::StandardPixmap icon, auto&& slot) {
         auto* b = new QToolButton(this);
         b->setText(text);
         b->setToolTip(tip);
-        if (icon != QStyle::SP_CustomBase)
+        if (icon != QStyle::SP_CustomBase) {
             b->setIcon(style()->standardIcon(icon));
-        b->setAutoRaise(true);
-        if (icon == QStyle::SP_CustomBase)
+            b->setIconSize(QSize(16, 16));
+        } else {
             b->setToolButtonStyle(Qt::ToolButtonTextOnly);
+        }
+        b->setAutoRaise(true);
         connect(b, &QToolButton::clicked, this, slot);
-        bar->addWidget(b);
+        row->addWidget(b);
         return b;
     };
 
+    // clips
+    QHBoxLayout* clips = group();
     m_clips = new QComboBox(this);
     m_clips->setObjectName(QStringLiteral("clipBox"));
     m_clips->setMinimumContentsLength(10);
     m_clips->setToolTip(tr("The clip shown on the timeline"));
-    bar->addWidget(m_clips);
+    clips->addWidget(m_clips);
     connect(m_clips, &QComboBox::activated, this, [this](int index) {
         if (m_document && index >= 0)
             m_document->setCurrentClip(m_clips->itemData(index).toString().toStdString());
     });
+    m_newClip = button(clips, QStringLiteral("+"), tr("New clip: one key of the current pose at 0 s"), QStyle::SP_CustomBase, [this] { newClip(); });
+    m_newClip->setObjectName(QStringLiteral("newClip"));
     auto* clipMenu = new QMenu(this);
     clipMenu->addAction(tr("New Clip…"), this, [this] {
         bool ok = false;
@@ -97,89 +115,138 @@ TimelinePanel::TimelinePanel(QWidget* parent) : QWidget(parent), m_playback(new 
     clipButton->setPopupMode(QToolButton::InstantPopup);
     clipButton->setAutoRaise(true);
     clipButton->setToolButtonStyle(Qt::ToolButtonTextOnly);
-    bar->addWidget(clipButton);
-    bar->addSeparator();
+    clips->addWidget(clipButton);
 
-    button(tr("Start"), tr("Stop and go to the start of the play range (Shift+Space)"), QStyle::SP_MediaSkipBackward, [this] { m_playback->stop(); });
-    button(tr("Previous key"), tr("Previous key ([)"), QStyle::SP_MediaSeekBackward, [this] { m_playback->stepKey(-1); });
-    button(tr("Previous frame"), tr("Previous frame (,)"), QStyle::SP_ArrowLeft, [this] { m_playback->stepFrame(-1); });
-    m_play = button(tr("Play"), tr("Play or pause (Space)"), QStyle::SP_MediaPlay, [this] { m_playback->togglePlay(); });
+    // transport
+    QHBoxLayout* transport = group();
+    button(transport, tr("Start"), tr("Stop and go to the start of the play range (Shift+Space)"), QStyle::SP_MediaSkipBackward, [this] { m_playback->stop(); });
+    button(transport, tr("Previous key"), tr("Previous key ([)"), QStyle::SP_MediaSeekBackward, [this] { m_playback->stepKey(-1); });
+    button(transport, tr("Previous frame"), tr("Previous frame (,)"), QStyle::SP_ArrowLeft, [this] { m_playback->stepFrame(-1); });
+    m_play = button(transport, tr("Play"), tr("Play or pause (Space)"), QStyle::SP_MediaPlay, [this] { m_playback->togglePlay(); });
     m_play->setObjectName(QStringLiteral("playButton"));
-    button(tr("Next frame"), tr("Next frame (.)"), QStyle::SP_ArrowRight, [this] { m_playback->stepFrame(1); });
-    button(tr("Next key"), tr("Next key (])"), QStyle::SP_MediaSeekForward, [this] { m_playback->stepKey(1); });
-
+    button(transport, tr("Next frame"), tr("Next frame (.)"), QStyle::SP_ArrowRight, [this] { m_playback->stepFrame(1); });
+    button(transport, tr("Next key"), tr("Next key (])"), QStyle::SP_MediaSeekForward, [this] { m_playback->stepKey(1); });
     m_mode = new QComboBox(this);
     m_mode->addItem(tr("Once"), int(Playback::Mode::Once));
     m_mode->addItem(tr("Loop"), int(Playback::Mode::Loop));
     m_mode->addItem(tr("Ping-pong"), int(Playback::Mode::PingPong));
     m_mode->setCurrentIndex(1);
     m_mode->setToolTip(tr("What playback does at the end of the play range"));
-    bar->addWidget(m_mode);
+    transport->addWidget(m_mode);
     connect(m_mode, &QComboBox::activated, this, [this](int index) { m_playback->setMode(Playback::Mode(m_mode->itemData(index).toInt())); });
-
     m_speed = new QComboBox(this);
     for (const double speed : {0.1, 0.25, 0.5, 1.0, 1.5, 2.0})
         m_speed->addItem(QStringLiteral("%1×").arg(speed), speed);
     m_speed->setCurrentIndex(3);
     m_speed->setToolTip(tr("Preview speed (on top of the clip's own speed factor)"));
-    bar->addWidget(m_speed);
+    transport->addWidget(m_speed);
     connect(m_speed, &QComboBox::activated, this, [this](int index) { m_playback->setSpeed(m_speed->itemData(index).toDouble()); });
 
-    m_time = new QLabel(this);
-    m_time->setContentsMargins(6, 0, 6, 0);
-    bar->addWidget(m_time);
-    m_verdict = new QLabel(this);
-    m_verdict->setObjectName(QStringLiteral("feasibilityVerdict"));
-    bar->addWidget(m_verdict);
-    m_fix = button(tr("Fix timing"), tr("Slow the clip down uniformly until every velocity and acceleration limit holds"), QStyle::SP_CustomBase,
-                   [this] { fixTiming(); });
-    m_fix->setObjectName(QStringLiteral("fixTiming"));
-    m_fixAction = bar->actions().back();
-    m_fixAction->setVisible(false);
-
-    auto* spacer = new QWidget(this);
-    spacer->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
-    bar->addWidget(spacer);
-
+    // keying
+    QHBoxLayout* keying = group();
+    button(keying, tr("Key"), tr("Key the current pose and targets at the current time (K)"), QStyle::SP_CustomBase, [this] {
+        if (m_document)
+            m_document->addKey(m_view->snap(m_document->currentTime()));
+    })->setObjectName(QStringLiteral("keyButton"));
     m_autoKey = new QCheckBox(tr("Auto-key"), this);
     m_autoKey->setObjectName(QStringLiteral("autoKey"));
     m_autoKey->setToolTip(tr("Posing at a time without a key adds one there; otherwise posing edits the selected key"));
-    bar->addWidget(m_autoKey);
+    keying->addWidget(m_autoKey);
     connect(m_autoKey, &QCheckBox::toggled, this, [this](bool on) {
         if (m_document)
             m_document->setAutoKey(on);
     });
-    button(tr("Key"), tr("Key the current pose and targets at the current time (K)"), QStyle::SP_CustomBase, [this] {
-        if (m_document)
-            m_document->addKey(m_view->snap(m_document->currentTime()));
-    })->setObjectName(QStringLiteral("keyButton"));
 
+    // the clip's timing: length in clip time, grid, and its own speed (what Fix timing changes)
+    QHBoxLayout* timing = group();
     m_duration = new QDoubleSpinBox(this);
+    m_duration->setObjectName(QStringLiteral("clipDuration"));
     m_duration->setRange(0.01, 3600);
     m_duration->setDecimals(3);
     m_duration->setSuffix(QStringLiteral(" s"));
-    m_duration->setToolTip(tr("Clip duration, seconds of clip time"));
+    m_duration->setToolTip(tr("Clip duration, seconds of clip time (at speed ×1)"));
     m_duration->setKeyboardTracking(false);
-    bar->addWidget(m_duration);
+    timing->addWidget(m_duration);
     m_frameRate = new QDoubleSpinBox(this);
+    m_frameRate->setObjectName(QStringLiteral("clipFrameRate"));
     m_frameRate->setRange(1, 1000);
     m_frameRate->setDecimals(2);
     m_frameRate->setSuffix(QStringLiteral(" fps"));
     m_frameRate->setToolTip(tr("Frame rate of the timeline's grid, frames per second"));
     m_frameRate->setKeyboardTracking(false);
-    bar->addWidget(m_frameRate);
+    timing->addWidget(m_frameRate);
+    m_clipSpeed = new QDoubleSpinBox(this);
+    m_clipSpeed->setObjectName(QStringLiteral("clipSpeed"));
+    m_clipSpeed->setRange(0.01, 100);
+    m_clipSpeed->setDecimals(3);
+    m_clipSpeed->setSingleStep(0.1);
+    m_clipSpeed->setPrefix(QStringLiteral("×"));
+    m_clipSpeed->setToolTip(tr("The clip's speed: it plays in its duration divided by this (Fix timing lowers it)"));
+    m_clipSpeed->setKeyboardTracking(false);
+    timing->addWidget(m_clipSpeed);
     const auto applyTiming = [this] {
         const Clip* clip = m_document && !m_updating ? m_document->currentClip() : nullptr;
         if (clip)
-            m_document->setClipTiming(clip->id, m_duration->value(), m_frameRate->value(), clip->speed, clip->loop);
+            m_document->setClipTiming(clip->id, m_duration->value(), m_frameRate->value(), m_clipSpeed->value(), clip->loop);
     };
     connect(m_duration, &QDoubleSpinBox::valueChanged, this, applyTiming);
     connect(m_frameRate, &QDoubleSpinBox::valueChanged, this, applyTiming);
+    connect(m_clipSpeed, &QDoubleSpinBox::valueChanged, this, applyTiming);
+
+    // where the time is, in playback seconds and frames; wide enough that it never re-wraps
+    m_time = new QLabel(this);
+    m_time->setObjectName(QStringLiteral("timeReadout"));
+    m_time->setMinimumWidth(fontMetrics().horizontalAdvance(tr("%1 s of %2 s · frame %3 / %4").arg(QStringLiteral("00.00"), QStringLiteral("00.00"),
+                                                                                                    QStringLiteral("0000"), QStringLiteral("0000"))));
+    group()->addWidget(m_time);
+
+    // the feasibility verdict and its fix
+    QHBoxLayout* feasibility = group();
+    m_verdict = new QLabel(this);
+    m_verdict->setObjectName(QStringLiteral("feasibilityVerdict"));
+    m_verdict->setMinimumWidth(fontMetrics().horizontalAdvance(tr("✗ %n violation(s)", nullptr, 99) + tr(" (checking…)")));
+    feasibility->addWidget(m_verdict);
+    m_fix = button(feasibility, tr("Fix timing"), tr("Slow the clip down uniformly until every velocity and acceleration limit holds"),
+                   QStyle::SP_CustomBase, [this] { fixTiming(); });
+    m_fix->setObjectName(QStringLiteral("fixTiming"));
+    m_fixAction = new QAction(tr("Fix timing"), this);
+    connect(m_fixAction, &QAction::changed, m_fix, [this] {
+        m_fix->setVisible(m_fixAction->isVisible());
+        fitControls();
+    });
+    connect(m_fixAction, &QAction::triggered, this, &TimelinePanel::fixTiming);
+    m_fixAction->setVisible(false);
+    m_fix->setVisible(false);
 
     connect(m_playback, &Playback::stateChanged, this, [this] {
         m_play->setIcon(style()->standardIcon(m_playback->isPlaying() ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
         m_play->setText(m_playback->isPlaying() ? tr("Pause") : tr("Play"));
     });
+}
+
+void TimelinePanel::resizeEvent(QResizeEvent* event)
+{
+    QWidget::resizeEvent(event);
+    fitControls();
+}
+
+void TimelinePanel::fitControls()
+{
+    // the rows the controls wrap into at this width set the height they keep
+    const int height = m_flow->heightForWidth(m_controls->width() > 0 ? m_controls->width() : width());
+    if (m_controls->minimumHeight() != height)
+        m_controls->setMinimumHeight(height);
+}
+
+void TimelinePanel::newClip()
+{
+    if (!m_document)
+        return;
+    // a fresh name: "clip", "clip 2", …
+    QString name = tr("clip");
+    for (int n = 2; std::any_of(m_document->clips().begin(), m_document->clips().end(), [&](const Clip& c) { return QString::fromStdString(c.name) == name; }); ++n)
+        name = tr("clip %1").arg(n);
+    m_document->addClip(name.toStdString());
 }
 
 void TimelinePanel::setDocument(Document* document)
@@ -221,10 +288,13 @@ void TimelinePanel::refreshClips()
         m_clips->setCurrentIndex(m_clips->findData(QString::fromStdString(current->id)));
         m_duration->setValue(current->duration);
         m_frameRate->setValue(current->frameRate);
+        m_clipSpeed->setValue(current->speed);
     }
     m_duration->setEnabled(current);
     m_frameRate->setEnabled(current);
+    m_clipSpeed->setEnabled(current);
     m_updating = false;
+    fitControls();
     refreshTime();
 }
 
@@ -235,8 +305,18 @@ void TimelinePanel::refreshTime()
         m_time->setText(tr("no clip"));
         return;
     }
-    const double t = m_document->currentTime();
-    m_time->setText(tr("%1 s · frame %2 / %3").arg(t, 0, 'f', 3).arg(std::lround(t * clip->frameRate)).arg(std::lround(clip->duration * clip->frameRate)));
+    // what playing shows: seconds and frames of playback, so a slowed clip reads longer
+    const double t = m_document->currentTime() / clip->speed;
+    const double end = clip->playbackDuration();
+    m_time->setText(tr("%1 s of %2 s · frame %3 / %4")
+                        .arg(t, 0, 'f', 2)
+                        .arg(end, 0, 'f', 2)
+                        .arg(std::lround(t * clip->frameRate))
+                        .arg(std::lround(end * clip->frameRate)));
+    m_time->setToolTip(clip->speed == 1.0 ? tr("Playback time of the clip")
+                                          : tr("Playback time: the clip's %1 s of clip time play at speed ×%2")
+                                                .arg(clip->duration, 0, 'f', 3)
+                                                .arg(clip->speed, 0, 'g', 4));
 }
 
 void TimelinePanel::refreshFeasibility()

@@ -157,7 +157,7 @@ void TimelineView::paintEvent(QPaintEvent*)
     const Clip* c = clip();
     if (!c) {
         painter.setPen(colors.color(QPalette::PlaceholderText));
-        painter.drawText(rect(), Qt::AlignCenter, tr("No clip: add one with the + button"));
+        painter.drawText(rect(), Qt::AlignCenter, tr("No clip: add one with the + button above (or Clip ▸ New Clip)"));
         return;
     }
     const int w = width(), h = height();
@@ -182,17 +182,26 @@ void TimelineView::paintEvent(QPaintEvent*)
         for (double t = 0; t <= c->duration + 1e-9; t += frameStep)
             painter.drawLine(QPointF(xOfTime(t), ruler - 4), QPointF(xOfTime(t), ruler));
     }
+    // labels in seconds of playback, so that a clip slowed by Fix timing reads longer
+    const double speed = c->speed > 0.0 ? c->speed : 1.0;
+    const double pxPerPlaybackSecond = pxPerSecond * speed;
     double labelStep = 0.1;
     for (const double step : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 30.0, 60.0}) {
         labelStep = step;
-        if (step * pxPerSecond >= 48)
+        if (step * pxPerPlaybackSecond >= 48)
             break;
     }
     painter.setPen(colors.color(QPalette::Text));
-    for (double t = 0; t <= c->duration + 1e-9; t += labelStep) {
-        const double x = xOfTime(t);
+    for (double t = 0; t <= c->playbackDuration() + 1e-9; t += labelStep) {
+        const double x = xOfTime(t * speed);
         painter.drawLine(QPointF(x, ruler - 8), QPointF(x, ruler));
         painter.drawText(QPointF(x + 2, ruler - 9), QString::number(t, 'g', 4));
+    }
+    if (std::abs(speed - 1.0) > 1e-9) {
+        const QString caption = tr("plays %1 s at ×%2").arg(c->playbackDuration(), 0, 'f', 2).arg(speed, 0, 'g', 3);
+        const QRectF box(w - Margin - painter.fontMetrics().horizontalAdvance(caption) - 8, 0, painter.fontMetrics().horizontalAdvance(caption) + 8, ruler - 8);
+        painter.fillRect(box, colors.color(QPalette::AlternateBase));
+        painter.drawText(box, Qt::AlignCenter, caption);
     }
 
     // segments: a bar per segment, solid for task space, thin for joint space
@@ -265,7 +274,7 @@ void TimelineView::paintEvent(QPaintEvent*)
     const double x = xOfTime(m_document->currentTime());
     painter.setPen(QPen(QColor(255, 80, 60), 1.5));
     painter.drawLine(QPointF(x, 0), QPointF(x, h));
-    const QString label = QString::number(m_document->currentTime(), 'f', 2);
+    const QString label = QString::number(m_document->currentTime() / speed, 'f', 2); // playback s, as the ruler
     painter.fillRect(QRectF(x - 18, 0, 36, 13), QColor(255, 80, 60));
     painter.setPen(Qt::white);
     painter.drawText(QRectF(x - 18, 0, 36, 13), Qt::AlignCenter, label);

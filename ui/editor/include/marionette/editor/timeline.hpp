@@ -132,6 +132,9 @@ private:
     std::vector<Keyframe> m_clipboard;
 };
 
+class FlowLayout;
+
+// The timeline dock: its controls, in groups that wrap to fit the dock's width, above the track.
 class TimelinePanel : public QWidget {
     Q_OBJECT
 public:
@@ -144,11 +147,19 @@ public:
     QComboBox* clipBox() const { return m_clips; }
     QToolButton* fixTimingButton() const { return m_fix; }
     QAction* fixTimingAction() const { return m_fixAction; } // shown when the clip is too fast
+    QToolButton* newClipButton() const { return m_newClip; }
+    QWidget* controls() const { return m_controls; }
 
     // Applies the feasibility check's time-scaling fix to the current clip (one undo entry).
     void fixTiming();
+    // A new clip named "clip", "clip 2", … with one key of the current pose (the + button).
+    void newClip();
+
+protected:
+    void resizeEvent(QResizeEvent* event) override;
 
 private:
+    void fitControls();
     void refreshClips();
     void refreshTime();
     void refreshFeasibility();
@@ -157,12 +168,16 @@ private:
     ClipAnalysis* m_analysis = nullptr;
     Playback* m_playback = nullptr;
     TimelineView* m_view = nullptr;
+    QWidget* m_controls = nullptr;
+    FlowLayout* m_flow = nullptr;
     QComboBox* m_clips = nullptr;
+    QToolButton* m_newClip = nullptr;
     QToolButton* m_play = nullptr;
     QComboBox* m_mode = nullptr;
     QComboBox* m_speed = nullptr;
     QDoubleSpinBox* m_duration = nullptr;
     QDoubleSpinBox* m_frameRate = nullptr;
+    QDoubleSpinBox* m_clipSpeed = nullptr;
     QCheckBox* m_autoKey = nullptr;
     QLabel* m_time = nullptr;
     QLabel* m_verdict = nullptr;
