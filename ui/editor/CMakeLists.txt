@@ -27,6 +27,8 @@ add_library(marionette_editor STATIC
   src/propertiespanel.cpp
   src/solverpanel.cpp
   src/mainwindow.cpp
+  src/mainwindowposing.cpp
+  src/mainwindowanimation.cpp
   src/support.cpp
   src/analysis.cpp
   src/playback.cpp

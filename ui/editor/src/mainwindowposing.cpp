@@ -1,0 +1,122 @@
+// The main window's posing helpers (mirror, copy, paste, reset, the mirror mapping) and the
+// viewport's context menu.
+#include "marionette/editor/mainwindow.hpp"
+
+#include "marionette/editor/document.hpp"
+#include "marionette/editor/panels.hpp"
+#include "marionette/editor/viewport.hpp"
+
+#include <marionette/kinematics.hpp>
+
+#include <QApplication>
+#include <QClipboard>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QHeaderView>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QLabel>
+#include <QMenu>
+#include <QStatusBar>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+namespace marionette::editor {
+
+// ---- posing helpers -------------------------------------------------------------------------
+
+void MainWindow::mirrorPose()
+{
+    if (m_document)
+        m_document->setPose(marionette::mirrorPose(m_document->model(), m_document->mirrorMap(), m_document->configuration()), tr("Mirror pose"));
+}
+
+void MainWindow::copyPose()
+{
+    if (!m_document)
+        return;
+    QJsonObject pose;
+    const Model& model = m_document->model();
+    for (int d = 0; d < model.dofCount(); ++d)
+        pose.insert(QString::fromStdString(model.joints[model.dofJoints[d]].name), m_document->configuration()[d]);
+    QApplication::clipboard()->setText(QString::fromUtf8(QJsonDocument(pose).toJson(QJsonDocument::Compact)));
+    statusBar()->showMessage(tr("Pose copied (joint values in rad or m)"), 3000);
+}
+
+void MainWindow::pastePose()
+{
+    if (!m_document)
+        return;
+    const QJsonObject pose = QJsonDocument::fromJson(QApplication::clipboard()->text().toUtf8()).object();
+    if (pose.isEmpty()) {
+        statusBar()->showMessage(tr("The clipboard holds no pose"), 3000);
+        return;
+    }
+    Eigen::VectorXd q = m_document->configuration();
+    int matched = 0;
+    for (auto it = pose.begin(); it != pose.end(); ++it) {
+        const int dof = m_document->model().findDof(it.key().toStdString());
+        if (dof >= 0 && it.value().isDouble()) {
+            q[dof] = it.value().toDouble();
+            ++matched;
+        }
+    }
+    if (matched == 0) {
+        statusBar()->showMessage(tr("No joint of the clipboard's pose belongs to this robot"), 3000);
+        return;
+    }
+    m_document->setPose(q, tr("Paste pose"));
+}
+
+void MainWindow::resetPose(bool restPose)
+{
+    if (!m_document)
+        return;
+    const Model& model = m_document->model();
+    Eigen::VectorXd q = model.clamp(Eigen::VectorXd::Zero(model.dofCount()));
+    if (restPose) {
+        for (const Task& task : m_document->stack().tasks)
+            if (task.kind == TaskKind::Posture && task.restPose.size() == model.dofCount())
+                q = task.restPose;
+    }
+    m_document->setPose(q, restPose ? tr("Reset to rest pose") : tr("Reset to zero pose"));
+}
+
+void MainWindow::editMirrorMapping()
+{
+    if (!m_document)
+        return;
+    const Model& model = m_document->model();
+    QDialog dialog(this);
+    dialog.setWindowTitle(tr("Mirror mapping"));
+    auto* layout = new QVBoxLayout(&dialog);
+    layout->addWidget(new QLabel(tr("Pairs of joints that mirror each other (left ↔ right). Edit a name to change a pair."), &dialog));
+    auto* table = new QTableWidget(&dialog);
+    const auto pairs = mirrorPairs(model, m_document->mirrorMap());
+    table->setColumnCount(2);
+    table->setHorizontalHeaderLabels({tr("Joint"), tr("Mirrors")});
+    table->setRowCount(int(pairs.size()) + 4);
+    for (int row = 0; row < int(pairs.size()); ++row) {
+        table->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(pairs[row].first)));
+        table->setItem(row, 1, new QTableWidgetItem(QString::fromStdString(pairs[row].second)));
+    }
+    table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    layout->addWidget(table);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+    connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+    layout->addWidget(buttons);
+    dialog.resize(480, 420);
+    if (dialog.exec() != QDialog::Accepted)
+        return;
+    std::vector<std::pair<std::string, std::string>> edited;
+    for (int row = 0; row < table->rowCount(); ++row) {
+        const QTableWidgetItem* a = table->item(row, 0);
+        const QTableWidgetItem* b = table->item(row, 1);
+        if (a && b && !a->text().isEmpty() && !b->text().isEmpty())
+            edited.emplace_back(a->text().toStdString(), b->text().toStdString());
+    }
+    m_document->setMirrorMap(mirrorMapFromPairs(model, edited));
+}
+
+} // namespace marionette::editor
