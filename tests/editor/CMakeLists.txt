@@ -11,3 +11,6 @@ marionette_add_test(test_robot_setup SOURCES test_robot_setup.cpp dialogs.hpp LI
 # The document core: authored vs evaluated, preview = bake, the pose tool, samples, window locks.
 marionette_add_test(test_document SOURCES test_document.cpp dialogs.hpp LIBS marionette_editor)
 target_compile_definitions(test_document PRIVATE MARIONETTE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# A new animator's first hour at the default window size: controls in view, words not identifiers.
+marionette_add_test(test_editor_first_hour SOURCES test_editor_first_hour.cpp dialogs.hpp LIBS marionette_editor)
+target_compile_definitions(test_editor_first_hour PRIVATE MARIONETTE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

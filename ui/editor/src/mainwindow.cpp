@@ -33,6 +33,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QLabel>
+#include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
@@ -92,6 +93,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_viewport(new Vi
         m_progress->setVisible(loading);
         m_cancelLoad->setVisible(loading);
         m_progress->setValue(int(progress * 100));
+    });
+    connect(m_viewport, &Viewport::contextMenuRequested, this, [this](const QPoint& globalPosition, int link) {
+        QMenu* menu = viewportMenu(link);
+        menu->setAttribute(Qt::WA_DeleteOnClose);
+        menu->popup(globalPosition);
     });
     connect(m_viewport, &Viewport::message, this, [this](const QString& text) { statusBar()->showMessage(text, 8000); });
     connect(m_viewport, &Viewport::hoveredLinkChanged, this, [this](int link) {
@@ -190,7 +196,8 @@ void MainWindow::createActions()
     });
     m_recentMenu = file->addMenu(tr("Open &Recent"));
     QAction* saveAction = action(file, tr("&Save"), QKeySequence::Save, [this] { save(); });
-    action(file, tr("Save &As…"), QKeySequence::SaveAs, [this] { saveAs(); });
+    // explicit: the platform's SaveAs binding is empty on some desktops
+    action(file, tr("Save &As…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), [this] { saveAs(); });
     file->addSeparator();
     action(file, tr("&Import Motion…"), QKeySequence(), [this] {
         if (const QString path = importMotionInteractively(this, m_document.get(), m_packagePaths); !path.isEmpty())
@@ -262,6 +269,11 @@ void MainWindow::createActions()
     toggle(tr("Link &Names"), QKeySequence(Qt::Key_N), &ViewportOptions::showLinkNames);
     toggle(tr("Translate / Rotate &Gizmo"), QKeySequence(), &ViewportOptions::showGizmo);
     m_viewMenu->addSeparator();
+    // every dock, so that a closed panel can be shown again
+    QMenu* panels = m_viewMenu->addMenu(tr("&Panels"));
+    panels->setObjectName(QStringLiteral("panelsMenu"));
+    for (QDockWidget* dock : findChildren<QDockWidget*>())
+        panels->addAction(dock->toggleViewAction());
     createAnimationMenu();
 
     QMenu* robot = menuBar()->addMenu(tr("&Robot"));

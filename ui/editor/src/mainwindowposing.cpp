@@ -119,4 +119,43 @@ void MainWindow::editMirrorMapping()
     m_document->setMirrorMap(mirrorMapFromPairs(model, edited));
 }
 
+QMenu* MainWindow::viewportMenu(int link)
+{
+    auto* menu = new QMenu(this);
+    menu->setObjectName(QStringLiteral("viewportMenu"));
+    Document* document = m_document.get();
+    if (!document)
+        return menu;
+    const Model& model = document->model();
+    if (link >= 0 && link < model.linkCount()) {
+        // the menu acts on the link under the mouse: it becomes the selection
+        document->selectLink(link);
+        const QString name = QString::fromStdString(model.links[link].name);
+        menu->addAction(tr("Pin %1").arg(name), this, [document, link] { document->pinLink(link, PinMode::Pose); });
+        menu->addAction(tr("Pin %1, Position Only").arg(name), this, [document, link] { document->pinLink(link, PinMode::Position); });
+        QAction* unpin = menu->addAction(tr("Unpin %1").arg(name), this, [document, link] { document->unpinLink(link); });
+        unpin->setEnabled(!document->pinOf(link).empty());
+        menu->addSeparator();
+        menu->addAction(tr("Frame %1").arg(name), this, [this] { m_viewport->frameSelection(); });
+        const int parent = model.links[link].parentLink;
+        QAction* selectParent = menu->addAction(parent >= 0 ? tr("Select Parent (%1)").arg(QString::fromStdString(model.links[parent].name)) : tr("Select Parent"),
+                                                this, [document, parent] { document->selectLink(parent); });
+        selectParent->setEnabled(parent >= 0);
+        QMenu* add = menu->addMenu(tr("Add Task on %1").arg(name));
+        for (QAction* kind : m_taskPanel->addMenu()->actions())
+            add->addAction(kind);
+    } else {
+        menu->addAction(tr("Frame All"), this, [this] { m_viewport->frameRobot(); });
+    }
+    menu->addSeparator();
+    const bool unkeyed = document->hasUnkeyedChange();
+    QAction* key = menu->addAction(tr("Key the Unkeyed Change"), this, [this, document] {
+        if (document->currentClip())
+            document->addKey(document->currentTime());
+    });
+    key->setEnabled(unkeyed && document->currentClip());
+    menu->addAction(tr("Discard the Unkeyed Change"), this, [document] { document->discardUnkeyedChange(); })->setEnabled(unkeyed);
+    return menu;
+}
+
 } // namespace marionette::editor

@@ -3,30 +3,46 @@
 
 #include "marionette/editor/document.hpp"
 
-#include <QCheckBox>
-#include <QComboBox>
-#include <QDoubleSpinBox>
-#include <QDropEvent>
-#include <QFormLayout>
-#include <QHBoxLayout>
 #include <QHeaderView>
-#include <QInputDialog>
-#include <QLabel>
+#include <QIcon>
+#include <QPainter>
+#include <QPixmap>
+#include <QScrollBar>
 #include <QMenu>
-#include <QMimeData>
-#include <QPushButton>
-#include <QSignalBlocker>
-#include <QSlider>
-#include <QTableWidget>
-#include <QToolButton>
-#include <QVBoxLayout>
 
-#include <algorithm>
 #include <cmath>
-#include <map>
-#include <set>
 
 namespace marionette::editor {
+
+namespace {
+
+// Drawn, not a font glyph: the pin and anchor marks show whatever fonts the system has.
+QIcon drawnIcon(bool pin)
+{
+    QPixmap pixmap(16, 16);
+    pixmap.fill(Qt::transparent);
+    QPainter painter(&pixmap);
+    painter.setRenderHint(QPainter::Antialiasing);
+    if (pin) {
+        // a push pin: a red head on a grey needle
+        painter.setPen(QPen(QColor(90, 90, 90), 1.6));
+        painter.drawLine(QPointF(8, 8), QPointF(3, 14.5));
+        painter.setPen(QPen(QColor(120, 20, 20), 1));
+        painter.setBrush(QColor(225, 50, 45));
+        painter.drawEllipse(QPointF(10, 6), 4.5, 4.5);
+    } else {
+        // an anchor: ring, shank and arms
+        painter.setPen(QPen(QColor(60, 120, 200), 1.8, Qt::SolidLine, Qt::RoundCap));
+        painter.setBrush(Qt::NoBrush);
+        painter.drawEllipse(QPointF(8, 3.5), 2, 2);
+        painter.drawLine(QPointF(8, 5.5), QPointF(8, 14));
+        painter.drawLine(QPointF(5, 8), QPointF(11, 8));
+        painter.drawArc(QRectF(3, 7, 10, 7), 180 * 16, 180 * 16);
+    }
+    return QIcon(pixmap);
+}
+
+} // namespace
 
 // ---- robot tree ------------------------------------------------------------------------------
 
@@ -94,12 +110,17 @@ void RobotTreePanel::rebuild()
                 parent = jointItem;
             }
             auto* item = parent ? new QTreeWidgetItem(parent) : new QTreeWidgetItem(this);
-            QString label = QString::fromStdString(link.name);
-            if (i == m_document->anchorLink())
-                label += tr("  ⚓");
-            if (!m_document->pinOf(i).empty())
-                label += tr("  📌");
-            item->setText(0, label);
+            item->setText(0, QString::fromStdString(link.name));
+            const bool pinned = !m_document->pinOf(i).empty();
+            const bool anchor = i == m_document->anchorLink();
+            if (pinned || anchor)
+                item->setIcon(0, drawnIcon(pinned));
+            QStringList marks;
+            if (anchor)
+                marks << tr("the anchor: fixed in the world");
+            if (pinned)
+                marks << tr("pinned: it holds its place while the rest moves");
+            item->setToolTip(0, marks.isEmpty() ? QString() : QStringLiteral("%1: %2").arg(QString::fromStdString(link.name), marks.join(tr("; "))));
             item->setText(1, link.mass > 0.0 ? tr("%1 kg").arg(link.mass, 0, 'g', 3) : QString());
             item->setData(0, Qt::UserRole, i);
             item->setData(1, Qt::UserRole, true); // a link row
@@ -109,6 +130,13 @@ void RobotTreePanel::rebuild()
         resizeColumnToContents(0);
     }
     m_updating = false;
+}
+
+void RobotTreePanel::scrollTo(const QModelIndex& index, ScrollHint hint)
+{
+    const int sideways = horizontalScrollBar()->value();
+    QTreeWidget::scrollTo(index, hint);
+    horizontalScrollBar()->setValue(sideways);
 }
 
 void RobotTreePanel::showMenu(const QPoint& position)

@@ -331,6 +331,7 @@ TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent), m_tree(new TaskTree(thi
     add->setToolTip(tr("Add a task on the selected link"));
     add->setPopupMode(QToolButton::InstantPopup);
     auto* menu = new QMenu(add);
+    m_addMenu = menu;
     const std::vector<std::pair<QString, TaskKind>> kinds = {
         {tr("Position"), TaskKind::Position},       {tr("Orientation"), TaskKind::Orientation},
         {tr("Pose"), TaskKind::Pose},               {tr("Axis alignment"), TaskKind::AxisAlignment},

@@ -123,6 +123,26 @@ QPointF TimelineView::keyPosition(const std::string& keyId) const
     return key ? QPointF(xOfTime(key->time), keyTrackY()) : QPointF(-1, -1);
 }
 
+std::vector<std::pair<double, QString>> TimelineView::rulerLabels() const
+{
+    const Clip* c = clip();
+    if (!c)
+        return {};
+    // seconds of playback, so that a clip slowed by Fix timing reads longer
+    const double speed = c->speed > 0.0 ? c->speed : 1.0;
+    const double pxPerPlaybackSecond = (width() - 2 * Margin) / c->playbackDuration();
+    double step = 0.1;
+    for (const double candidate : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 30.0, 60.0}) {
+        step = candidate;
+        if (step * pxPerPlaybackSecond >= 48)
+            break;
+    }
+    std::vector<std::pair<double, QString>> labels;
+    for (int i = 0; i * step <= c->playbackDuration() + 1e-9; ++i)
+        labels.emplace_back(xOfTime(i * step * speed), QString::number(i * step, 'g', 4));
+    return labels;
+}
+
 double TimelineView::snap(double time) const
 {
     const Clip* c = clip();
@@ -182,21 +202,12 @@ void TimelineView::paintEvent(QPaintEvent*)
         for (double t = 0; t <= c->duration + 1e-9; t += frameStep)
             painter.drawLine(QPointF(xOfTime(t), ruler - 4), QPointF(xOfTime(t), ruler));
     }
-    // labels in seconds of playback, so that a clip slowed by Fix timing reads longer
-    const double speed = c->speed > 0.0 ? c->speed : 1.0;
-    const double pxPerPlaybackSecond = pxPerSecond * speed;
-    double labelStep = 0.1;
-    for (const double step : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 30.0, 60.0}) {
-        labelStep = step;
-        if (step * pxPerPlaybackSecond >= 48)
-            break;
-    }
     painter.setPen(colors.color(QPalette::Text));
-    for (double t = 0; t <= c->playbackDuration() + 1e-9; t += labelStep) {
-        const double x = xOfTime(t * speed);
+    for (const auto& [x, text] : rulerLabels()) {
         painter.drawLine(QPointF(x, ruler - 8), QPointF(x, ruler));
-        painter.drawText(QPointF(x + 2, ruler - 9), QString::number(t, 'g', 4));
+        painter.drawText(QPointF(x + 2, ruler - 9), text);
     }
+    const double speed = c->speed > 0.0 ? c->speed : 1.0;
     if (std::abs(speed - 1.0) > 1e-9) {
         const QString caption = tr("plays %1 s at ×%2").arg(c->playbackDuration(), 0, 'f', 2).arg(speed, 0, 'g', 3);
         const QRectF box(w - Margin - painter.fontMetrics().horizontalAdvance(caption) - 8, 0, painter.fontMetrics().horizontalAdvance(caption) + 8, ruler - 8);

@@ -234,6 +234,8 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent), m_cache(std::make_shared<
     setFocusPolicy(Qt::StrongFocus);
     setMouseTracking(true);
     setMinimumSize(320, 240);
+    // the right button pans; a right click that does not move opens the menu (mouseReleaseEvent)
+    setContextMenuPolicy(Qt::PreventContextMenu);
     if (render::qtCanCreateGlContext()) {
         m_backend = Backend::Hardware;
         m_glView = new GlView(*this);
@@ -1018,6 +1020,14 @@ void Viewport::mouseMoveEvent(QMouseEvent* event)
 
 void Viewport::mouseReleaseEvent(QMouseEvent* event)
 {
+    const bool click = (event->position() - m_pressPosition).manhattanLength() < 4;
+    if (m_state == ToolState::Panning && event->button() == Qt::RightButton && click) {
+        m_camera = m_pressCamera;
+        const auto hit = pickAt(event->position());
+        m_state = ToolState::Idle;
+        emit contextMenuRequested(mapToGlobal(event->position().toPoint()), hit ? hit->link : -1);
+        return;
+    }
     if (m_state == ToolState::Dragging && m_document)
         m_document->commitDrag();
     m_state = ToolState::Idle;

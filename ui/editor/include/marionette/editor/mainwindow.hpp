@@ -77,6 +77,9 @@ public:
     void copyPose();
     void pastePose();
     void resetPose(bool restPose);
+    // The viewport's context menu for `link` (−1: the background): pin, unpin, frame, select the
+    // parent, add a task on the link, key or discard an unkeyed change. The caller owns it.
+    QMenu* viewportMenu(int link);
 
 protected:
     void closeEvent(QCloseEvent* event) override;

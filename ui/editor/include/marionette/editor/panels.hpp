@@ -13,6 +13,7 @@ class QTableWidget;
 class QFormLayout;
 class QDoubleSpinBox;
 class QComboBox;
+class QMenu;
 
 namespace marionette {
 struct Task;
@@ -53,6 +54,8 @@ public:
     explicit TaskPanel(QWidget* parent = nullptr);
     void setDocument(Document* document);
     TaskTree* tree() const { return m_tree; }
+    // The Add button's menu: one action per task kind, on the selected link.
+    QMenu* addMenu() const { return m_addMenu; }
 
     // Adds a task of `kind` on the selected link (or the robot), seen from the anchor, through
     // a small form; with `interactive` false the defaults are used without asking.
@@ -63,6 +66,7 @@ public:
 private:
     Document* m_document = nullptr;
     TaskTree* m_tree = nullptr;
+    QMenu* m_addMenu = nullptr;
 };
 
 // The joints: value with slider (degrees or millimetres, unit shown), soft limits inside the
@@ -98,6 +102,8 @@ class RobotTreePanel : public QTreeWidget {
 public:
     explicit RobotTreePanel(QWidget* parent = nullptr);
     void setDocument(Document* document);
+    // Scrolls rows into view vertically only: a selection never shifts the tree sideways.
+    void scrollTo(const QModelIndex& index, ScrollHint hint = EnsureVisible) override;
 
 private:
     void rebuild();

@@ -11,6 +11,7 @@
 
 #include <QElapsedTimer>
 #include <QTimer>
+#include <QString>
 #include <QWidget>
 
 #include <optional>
@@ -90,6 +91,8 @@ public:
     QPointF keyPosition(const std::string& keyId) const;
     int keyTrackY() const;
     int rulerHeight() const { return 22; }
+    // The ruler's labels: widget x and text, in seconds of playback (clip time / speed).
+    std::vector<std::pair<double, QString>> rulerLabels() const;
     // Clip time snapped to the clip's frame grid.
     double snap(double time) const;
 

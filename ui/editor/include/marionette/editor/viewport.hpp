@@ -134,6 +134,8 @@ signals:
     void loadProgressChanged(double progress); // [0, 1]
     void meshesReady();
     void message(const QString& text);
+    // A right click without a drag at `globalPosition`, over `link` (−1: the background).
+    void contextMenuRequested(const QPoint& globalPosition, int link);
 
 protected:
     void paintEvent(QPaintEvent* event) override;

@@ -1,0 +1,547 @@
+// A new animator's first hour, headless (QT_QPA_PLATFORM=offscreen) with real widgets at the
+// window's default size: what they must be able to see and reach without a stumble — the
+// timeline's controls, full task names, statuses in words, no false alarms, the clip's timing
+// after Fix timing, a + that makes a clip, Save As's shortcut, panels that come back, a pin that
+// is drawn, a tree that stays put and a context menu in the view.
+
+#include "dialogs.hpp"
+#include "testsupport.hpp"
+
+#include <marionette/editor/analysis.hpp>
+#include <marionette/editor/document.hpp>
+#include <marionette/editor/mainwindow.hpp>
+#include <marionette/editor/panels.hpp>
+#include <marionette/editor/timeline.hpp>
+#include <marionette/editor/viewport.hpp>
+#include <marionette/editor/wording.hpp>
+
+#include <QAbstractButton>
+#include <QAction>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QLabel>
+#include <QMenu>
+#include <QMenuBar>
+#include <QScrollBar>
+#include <QSettings>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QToolButton>
+#include <QToolTip>
+#include <QUndoStack>
+#include <QtTest>
+
+using namespace marionette;
+using namespace marionette::editor;
+
+class TestEditorFirstHour : public QObject {
+    Q_OBJECT
+
+private slots:
+    void initTestCase();
+    void init();
+    void timelineControlsAreInView_data();
+    void timelineControlsAreInView();
+    void taskNamesAreShownInFull();
+    void outOfReachIsSaidInWords();
+    void violationsAreSaidInWords();
+    void restPoseLevelIsNoAlarm();
+    void defectMattersOnlyForAMissedTask();
+    void fixTimingShowsTheNewDurationAndSpeed();
+    void plusButtonMakesAClip();
+    void saveAsHasCtrlShiftS();
+    void closedPanelComesBackFromTheViewMenu();
+    void pinIsADrawnIcon();
+    void selectingALinkKeepsTheTreeInPlace();
+    void viewportRightClickOffersTheLinkMenu();
+};
+
+namespace {
+
+const QString KidKick = QStringLiteral(MARIONETTE_SOURCE_DIR "/resources/projects/kid_kick.marionette");
+
+// A main window at its default size (or `size`), shown, with a project open and its meshes loaded.
+struct Window {
+    MainWindow window;
+    bool opened = false;
+    explicit Window(const QString& path = MainWindow::sampleProject(), QSize size = {})
+    {
+        if (size.isValid())
+            window.resize(size);
+        window.show();
+        if (!QTest::qWaitForWindowExposed(&window))
+            qWarning("the window was not exposed");
+        if (!path.isEmpty()) {
+            const QPointer<QTimer> answer = test::answerNextDialog({QStringLiteral("No"), QStringLiteral("OK")});
+            opened = window.openFile(path);
+            if (answer)
+                answer->deleteLater();
+            if (opened)
+                window.viewport()->waitForMeshes();
+        }
+        settle();
+    }
+    Document& document() { return *window.document(); }
+    // layout requests (a dock growing to its controls' rows) are events: let them run
+    static void settle()
+    {
+        for (int i = 0; i < 5; ++i) {
+            QCoreApplication::processEvents();
+            QTest::qWait(10);
+        }
+    }
+    template <class T> T* child(const char* name) { return window.findChild<T*>(QString::fromLatin1(name)); }
+};
+
+QAction* findAction(const QList<QAction*>& actions, const QString& text)
+{
+    for (QAction* action : actions) {
+        if (action->text().remove(QLatin1Char('&')).startsWith(text))
+            return action;
+        if (action->menu())
+            if (QAction* inner = findAction(action->menu()->actions(), text))
+                return inner;
+    }
+    return nullptr;
+}
+
+// Every text the window shows or offers as a tooltip: labels, buttons, tree rows, the status bar.
+QStringList shownTexts(MainWindow& window)
+{
+    QStringList texts;
+    for (const QLabel* label : window.findChildren<QLabel*>())
+        texts << label->text() << label->toolTip();
+    for (const QAbstractButton* button : window.findChildren<QAbstractButton*>())
+        texts << button->text() << button->toolTip();
+    for (const QTreeWidget* tree : window.findChildren<QTreeWidget*>())
+        for (QTreeWidgetItemIterator it(const_cast<QTreeWidget*>(tree)); *it; ++it)
+            for (int column = 0; column < tree->columnCount(); ++column)
+                texts << (*it)->text(column) << (*it)->toolTip(column);
+    texts << window.statusBar()->currentMessage();
+    return texts;
+}
+
+// The engine's identifiers a person should never have to read.
+void verifyNoIdentifiers(const QStringList& texts)
+{
+    static const QStringList identifiers = {QStringLiteral("closest_reachable"), QStringLiteral("budget_exhausted"),
+                                            QStringLiteral("limited_by_joint_limits"), QStringLiteral("task_residual"),
+                                            QStringLiteral("velocity_limit"), QStringLiteral("acceleration_limit"),
+                                            QStringLiteral("position_limit"), QStringLiteral("self_collision"),
+                                            QStringLiteral("loop_closure"), QStringLiteral("center_of_mass"),
+                                            QStringLiteral("near singular")};
+    for (const QString& text : texts)
+        for (const QString& identifier : identifiers)
+            QVERIFY2(!text.contains(identifier), qPrintable(QStringLiteral("'%1' shows '%2'").arg(text, identifier)));
+}
+
+QTreeWidgetItem* taskRow(TaskTree& tree, const std::string& id)
+{
+    QTreeWidgetItem* item = tree.taskItem(id);
+    if (!item)
+        qWarning("no row for task %s", id.c_str());
+    return item;
+}
+
+// Waits for the timeline's feasibility check of the current clip.
+bool checked(MainWindow& window)
+{
+    const bool done = window.analysis()->waitForCurrent();
+    Window::settle();
+    return done;
+}
+
+} // namespace
+
+void TestEditorFirstHour::initTestCase()
+{
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("MarionetteTests"));
+    QCoreApplication::setApplicationName(QStringLiteral("test_editor_first_hour"));
+}
+
+void TestEditorFirstHour::init()
+{
+    // a first start: no saved geometry, no dock layout, no recent files
+    QSettings().clear();
+}
+
+void TestEditorFirstHour::timelineControlsAreInView_data()
+{
+    QTest::addColumn<QSize>("size");
+    QTest::newRow("default size") << QSize();
+    QTest::newRow("screenshot size 1280x800") << QSize(1280, 800);
+}
+
+void TestEditorFirstHour::timelineControlsAreInView()
+{
+    QFETCH(QSize, size);
+    Window w(MainWindow::sampleProject(), size);
+    QVERIFY(w.opened);
+    if (!size.isValid())
+        QCOMPARE(w.window.size(), QSize(1400, 880));
+    auto* dock = w.child<QDockWidget>("TimelineDock");
+    QVERIFY(dock && dock->isVisible());
+    TimelinePanel* panel = w.window.timelinePanel();
+    const QList<QWidget*> controls = {w.child<QDoubleSpinBox>("clipDuration"), w.child<QDoubleSpinBox>("clipFrameRate"),
+                                      w.child<QDoubleSpinBox>("clipSpeed"),    w.child<QToolButton>("keyButton"),
+                                      w.child<QCheckBox>("autoKey"),           w.child<QLabel>("feasibilityVerdict"),
+                                      w.child<QLabel>("timeReadout"),          panel->newClipButton(),
+                                      w.child<QToolButton>("playButton"),      panel->clipBox()};
+    QVERIFY(checked(w.window));
+    for (QWidget* control : controls) {
+        QVERIFY(control);
+        const QString name = control->objectName().isEmpty() ? control->metaObject()->className() : control->objectName();
+        QVERIFY2(control->isVisible(), qPrintable(name + QStringLiteral(" is hidden")));
+        const QRect inDock(control->mapTo(dock, QPoint(0, 0)), control->size());
+        QVERIFY2(dock->rect().contains(inDock), qPrintable(QStringLiteral("%1 at %2,%3 %4×%5 is outside the dock's %6×%7")
+                                                               .arg(name)
+                                                               .arg(inDock.x())
+                                                               .arg(inDock.y())
+                                                               .arg(inDock.width())
+                                                               .arg(inDock.height())
+                                                               .arg(dock->width())
+                                                               .arg(dock->height())));
+        // nothing sits on top of another: the wrapped rows leave each control its own place
+        QVERIFY2(inDock.bottom() < panel->view()->mapTo(dock, QPoint(0, 0)).y(), qPrintable(name + QStringLiteral(" overlaps the track")));
+    }
+    QVERIFY(w.child<QLabel>("feasibilityVerdict")->text().contains(QStringLiteral("feasible")));
+    // the track keeps room for its ruler and keys
+    QVERIFY(panel->view()->height() >= panel->view()->minimumSizeHint().height());
+}
+
+void TestEditorFirstHour::taskNamesAreShownInFull()
+{
+    Window w;
+    QVERIFY(w.opened);
+    TaskTree& tree = *w.window.taskPanel()->tree();
+    QTreeWidgetItem* left = taskRow(tree, "l_hand");
+    QTreeWidgetItem* right = taskRow(tree, "r_hand");
+    QVERIFY(left && right);
+    const int checkbox = tree.style()->pixelMetric(QStyle::PM_IndicatorWidth);
+    for (QTreeWidgetItem* row : {left, right}) {
+        // the cell is wide enough for the check box and the whole name: nothing is cut to "…"
+        const QRect cell = tree.visualItemRect(row);
+        const int needed = checkbox + tree.fontMetrics().horizontalAdvance(row->text(0));
+        QVERIFY2(cell.width() >= needed, qPrintable(QStringLiteral("'%1' needs %2 px, its cell is %3 px").arg(row->text(0)).arg(needed).arg(cell.width())));
+        QVERIFY(row->toolTip(0).contains(row->text(0)));
+    }
+    QVERIFY(left->text(0).contains(QStringLiteral("l_hand")));
+    QVERIFY(right->text(0).contains(QStringLiteral("r_hand")));
+    QVERIFY(left->text(0) != right->text(0));
+    // the kinds in words too
+    QTreeWidgetItem* com = taskRow(tree, "com");
+    QVERIFY(com);
+    QCOMPARE(com->text(1), QStringLiteral("centre of mass"));
+}
+
+void TestEditorFirstHour::outOfReachIsSaidInWords()
+{
+    Window w;
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    const Task* hand = document.stack().find("r_hand");
+    QVERIFY(hand);
+    // a metre out to the side: no arm of the kid reaches that
+    document.moveTarget("r_hand", hand->targetPosition + Eigen::Vector3d(0.0, -1.0, 0.3));
+    QVERIFY(document.lastSolve());
+    QVERIFY(document.lastSolve()->status != SolveStatus::Converged);
+    Window::settle();
+    const QString solver = w.window.solverPanel()->text();
+    QVERIFY2(solver.contains(QStringLiteral("r_hand")) && solver.contains(QStringLiteral("short")), qPrintable(solver));
+    QVERIFY2(solver.contains(QStringLiteral(" cm")) || solver.contains(QStringLiteral(" m ")), qPrintable(solver));
+    if (document.lastSolve()->status == SolveStatus::ClosestReachable)
+        QVERIFY2(solver.contains(QStringLiteral("cannot reach its target; it is as close as it gets")), qPrintable(solver));
+    // the task's row says how far, with its unit
+    QTreeWidgetItem* row = taskRow(*w.window.taskPanel()->tree(), "r_hand");
+    QVERIFY(row);
+    QVERIFY2(row->text(3).endsWith(QStringLiteral(" cm")) || row->text(3).endsWith(QStringLiteral(" m")), qPrintable(row->text(3)));
+    verifyNoIdentifiers(shownTexts(w.window));
+}
+
+void TestEditorFirstHour::violationsAreSaidInWords()
+{
+    Window w(KidKick);
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    const Clip clip = *document.currentClip();
+    // eight times faster than it was made: too fast for the joints' velocity limits
+    document.setClipTiming(clip.id, clip.duration, clip.frameRate, 8.0 * clip.speed, clip.loop);
+    QVERIFY(checked(w.window));
+    const auto latest = w.window.analysis()->latest();
+    QVERIFY(std::any_of(latest->report.violations.begin(), latest->report.violations.end(),
+                        [](const Violation& v) { return v.kind == ViolationKind::VelocityLimit; }));
+    auto* verdict = w.child<QLabel>("feasibilityVerdict");
+    QVERIFY2(verdict->toolTip().contains(QStringLiteral("moves too fast")), qPrintable(verdict->toolTip()));
+    QVERIFY2(verdict->toolTip().contains(QStringLiteral("°/s")), qPrintable(verdict->toolTip()));
+    verifyNoIdentifiers(shownTexts(w.window));
+
+    // the red band's tooltip says it the same way
+    TimelineView& view = *w.window.timelinePanel()->view();
+    const Violation& v = *std::find_if(latest->report.violations.begin(), latest->report.violations.end(),
+                                       [](const Violation& x) { return x.kind == ViolationKind::VelocityLimit; });
+    const QPoint at(int(view.xOfTime(0.5 * (v.startTime + v.endTime) * latest->baked.speed)), view.keyTrackY() + 19);
+    QHelpEvent help(QEvent::ToolTip, at, view.mapToGlobal(at));
+    QApplication::sendEvent(&view, &help);
+    const QString tip = QToolTip::text();
+    QVERIFY2(tip.contains(QStringLiteral("too fast")) || tip.contains(QStringLiteral("too sharply")), qPrintable(tip));
+    verifyNoIdentifiers({tip});
+    QToolTip::hideText();
+}
+
+void TestEditorFirstHour::restPoseLevelIsNoAlarm()
+{
+    Window w;
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    const Task* hand = document.stack().find("r_hand");
+    QVERIFY(hand);
+    // a reachable move: every task is met, the rest pose gives way
+    document.moveTarget("r_hand", hand->targetPosition + Eigen::Vector3d(0.02, 0.0, 0.02));
+    QVERIFY(document.lastSolve());
+    const Task* posture = document.stack().find("posture");
+    QVERIFY(posture);
+    const auto& levels = document.lastSolve()->levels;
+    const auto rest = std::find_if(levels.begin(), levels.end(), [&](const LevelReport& l) { return l.level == posture->level; });
+    QVERIFY(rest != levels.end());
+    // what the old panels painted orange: a rest-pose level with a large rank defect
+    QVERIFY2(rest->rankDefect > 0.5, qPrintable(QString("the rest-pose level's defect is %1").arg(rest->rankDefect)));
+    Window::settle();
+    QTreeWidgetItem* group = w.window.taskPanel()->tree()->levelItem(posture->level);
+    QVERIFY(group);
+    QCOMPARE(group->foreground(0).color(), w.window.taskPanel()->tree()->palette().color(QPalette::Text));
+    QVERIFY2(!group->text(0).contains(QStringLiteral("defect")), qPrintable(group->text(0)));
+    const QString solver = w.window.solverPanel()->text();
+    QVERIFY2(!solver.contains(QStringLiteral("too few free directions")) && !solver.contains(QStringLiteral("singular")), qPrintable(solver));
+}
+
+void TestEditorFirstHour::defectMattersOnlyForAMissedTask()
+{
+    TaskStack stack;
+    Task rest;
+    rest.id = "rest";
+    rest.kind = TaskKind::Posture;
+    rest.level = 4;
+    Task hand;
+    hand.id = "hand";
+    hand.kind = TaskKind::Position;
+    hand.level = 3;
+    stack.tasks = {hand, rest};
+    SolveResult result;
+    result.levels = {{3, 3, 2, 1.0}, {4, 20, 6, 14.0}};
+    result.tasks = {{"hand", 3, 1e-5}, {"rest", 4, 0.4}};
+    // a rest pose far from its target with defect 14: expected, no warning
+    QVERIFY(!defectMatters(result.levels[1], result, stack));
+    // a met hand task on a defective level: no warning either
+    QVERIFY(!defectMatters(result.levels[0], result, stack));
+    // the hand 6.6 cm short on that level: the defect is why, warn
+    result.tasks[0].residual = 0.066;
+    QVERIFY(defectMatters(result.levels[0], result, stack));
+    QCOMPARE(residualText(hand, Model{}, 0.066), QStringLiteral("6.6 cm"));
+}
+
+void TestEditorFirstHour::fixTimingShowsTheNewDurationAndSpeed()
+{
+    Window w(KidKick);
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    const Clip clip = *document.currentClip();
+    document.setClipTiming(clip.id, clip.duration, clip.frameRate, 4.0 * clip.speed, clip.loop);
+    QVERIFY(checked(w.window));
+    auto* readout = w.child<QLabel>("timeReadout");
+    auto* speed = w.child<QDoubleSpinBox>("clipSpeed");
+    TimelineView& view = *w.window.timelinePanel()->view();
+    const QString before = readout->text();
+    const double fastEnd = view.rulerLabels().back().second.toDouble();
+
+    w.window.timelinePanel()->fixTiming();
+    Window::settle();
+    const Clip& fixed = *document.currentClip();
+    QVERIFY(fixed.speed < 4.0 * clip.speed);
+    // the speed box, the readout and the ruler all show the slower clip
+    QCOMPARE(speed->value(), std::round(fixed.speed * 1000.0) / 1000.0);
+    const QString end = QString::number(fixed.playbackDuration(), 'f', 2);
+    const QString frames = QString::number(std::lround(fixed.playbackDuration() * fixed.frameRate));
+    QVERIFY2(readout->text().contains(QStringLiteral("of %1 s").arg(end)), qPrintable(readout->text()));
+    QVERIFY2(readout->text().contains(QStringLiteral("/ %1").arg(frames)), qPrintable(readout->text()));
+    QVERIFY(readout->text() != before);
+    const double slowEnd = view.rulerLabels().back().second.toDouble();
+    QVERIFY2(slowEnd > fastEnd, qPrintable(QString("the ruler ends at %1 s, as fast as before (%2 s)").arg(slowEnd).arg(fastEnd)));
+    QVERIFY(slowEnd <= fixed.playbackDuration() + 1e-9);
+    QVERIFY(slowEnd > fixed.playbackDuration() - 1.0);
+
+    // undo brings the fast clip's numbers back
+    document.undoStack()->undo();
+    Window::settle();
+    QCOMPARE(readout->text(), before);
+    QCOMPARE(speed->value(), 4.0 * clip.speed);
+}
+
+void TestEditorFirstHour::plusButtonMakesAClip()
+{
+    Window w(QString::fromStdString(test::robotPath("arm7/arm7.urdf")));
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    QVERIFY(document.clips().empty());
+    QToolButton* plus = w.window.timelinePanel()->newClipButton();
+    QVERIFY(plus->isVisible());
+    QCOMPARE(plus->text(), QStringLiteral("+"));
+    QTest::mouseClick(plus, Qt::LeftButton);
+    QCOMPARE(document.clips().size(), std::size_t(1));
+    QVERIFY(document.currentClip());
+    QCOMPARE(document.currentClip()->keyframes.size(), std::size_t(1));
+    QCOMPARE(w.window.timelinePanel()->clipBox()->currentText(), QStringLiteral("clip"));
+    QTest::mouseClick(plus, Qt::LeftButton);
+    QCOMPARE(w.window.timelinePanel()->clipBox()->currentText(), QStringLiteral("clip 2"));
+    document.undoStack()->undo();
+    document.undoStack()->undo();
+    QVERIFY(document.clips().empty());
+}
+
+void TestEditorFirstHour::saveAsHasCtrlShiftS()
+{
+    Window w;
+    QVERIFY(w.opened);
+    QAction* saveAs = findAction(w.window.menuBar()->actions(), QStringLiteral("Save As"));
+    QVERIFY(saveAs);
+    QCOMPARE(saveAs->shortcut(), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
+    // the keys bring up the save dialog
+    QString opened;
+    QTimer watch;
+    connect(&watch, &QTimer::timeout, this, [&] {
+        if (QWidget* modal = QApplication::activeModalWidget()) {
+            opened = QString::fromLatin1(modal->metaObject()->className());
+            modal->close();
+        }
+    });
+    watch.start(20);
+    w.window.activateWindow();
+    w.window.viewport()->setFocus();
+    QTest::keyClick(w.window.viewport(), Qt::Key_S, Qt::ControlModifier | Qt::ShiftModifier);
+    watch.stop();
+    QCOMPARE(opened, QStringLiteral("QFileDialog"));
+}
+
+void TestEditorFirstHour::closedPanelComesBackFromTheViewMenu()
+{
+    Window w;
+    QVERIFY(w.opened);
+    auto* tasks = w.child<QDockWidget>("TaskDock");
+    QVERIFY(tasks->isVisible());
+    tasks->close();
+    QVERIFY(!tasks->isVisible());
+    QAction* show = findAction(w.child<QMenu>("panelsMenu")->actions(), QStringLiteral("Task stack"));
+    QVERIFY(show);
+    QVERIFY(!show->isChecked());
+    show->trigger();
+    QVERIFY(tasks->isVisible());
+    // every dock is there
+    QCOMPARE(w.child<QMenu>("panelsMenu")->actions().size(), w.window.findChildren<QDockWidget*>().size());
+}
+
+void TestEditorFirstHour::pinIsADrawnIcon()
+{
+    Window w;
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    const int hand = document.model().findLink("r_hand");
+    document.pinLink(hand, PinMode::Pose);
+    Window::settle();
+    auto* tree = w.window.findChild<RobotTreePanel*>();
+    QVERIFY(tree);
+    QTreeWidgetItem* row = nullptr;
+    for (QTreeWidgetItemIterator it(tree); *it; ++it)
+        if ((*it)->text(0) == QStringLiteral("r_hand"))
+            row = *it;
+    QVERIFY2(row, "no row reads exactly r_hand: a glyph is stuck to the name");
+    QVERIFY(!row->icon(0).isNull());
+    const QImage icon = row->icon(0).pixmap(16, 16).toImage();
+    int opaque = 0;
+    for (int y = 0; y < icon.height(); ++y)
+        for (int x = 0; x < icon.width(); ++x)
+            opaque += qAlpha(icon.pixel(x, y)) > 128;
+    QVERIFY2(opaque > 20, qPrintable(QString("the pin icon has %1 opaque pixels").arg(opaque)));
+    QVERIFY(row->toolTip(0).contains(QStringLiteral("pinned")));
+    document.unpinLink(hand);
+    Window::settle();
+    for (QTreeWidgetItemIterator it(tree); *it; ++it)
+        if ((*it)->text(0) == QStringLiteral("r_hand"))
+            QVERIFY((*it)->icon(0).isNull());
+}
+
+void TestEditorFirstHour::selectingALinkKeepsTheTreeInPlace()
+{
+    Window w;
+    QVERIFY(w.opened);
+    auto* tree = w.window.findChild<RobotTreePanel*>();
+    QScrollBar* sideways = tree->horizontalScrollBar();
+    QVERIFY2(sideways->maximum() > 0, "the tree fits its dock: nothing could scroll sideways");
+    sideways->setValue(0);
+    Document& document = w.document();
+    for (const char* link : {"r_hand", "l_hand", "camera", "r_sole"}) {
+        document.selectLink(document.model().findLink(link));
+        QCOMPARE(sideways->value(), 0);
+    }
+    // a click on a deep row selects it and leaves the tree where it was
+    QTreeWidgetItem* deep = tree->currentItem();
+    QVERIFY(deep);
+    tree->scrollToItem(deep);
+    QCOMPARE(sideways->value(), 0);
+}
+
+void TestEditorFirstHour::viewportRightClickOffersTheLinkMenu()
+{
+    Window w;
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    Viewport& viewport = *w.window.viewport();
+    viewport.setViewPreset(QStringLiteral("front"));
+    const int hand = document.model().findLink("r_hand");
+    const auto pixel = viewport.project(document.linkInWorld(hand).translation());
+    QVERIFY(pixel);
+    const render::Camera camera = viewport.camera();
+    QTest::mouseClick(&viewport, Qt::RightButton, Qt::NoModifier, pixel->toPoint());
+    auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget());
+    QVERIFY2(menu, "a right click on the hand opened no menu");
+    QCOMPARE(menu->objectName(), QStringLiteral("viewportMenu"));
+    QVERIFY(viewport.camera().target == camera.target && viewport.camera().distance == camera.distance); // no pan
+    const QString link = QString::fromStdString(document.model().links[document.selectedLink()].name);
+    QVERIFY2(link.contains(QStringLiteral("hand")) || link.contains(QStringLiteral("arm")), qPrintable(link));
+    for (const QString& text : {QStringLiteral("Pin "), QStringLiteral("Unpin "), QStringLiteral("Frame "), QStringLiteral("Select Parent"),
+                                QStringLiteral("Add Task on "), QStringLiteral("Key the Unkeyed Change"), QStringLiteral("Discard the Unkeyed Change")})
+        QVERIFY2(findAction(menu->actions(), text), qPrintable(text + QStringLiteral(" is missing")));
+    QVERIFY(!findAction(menu->actions(), QStringLiteral("Unpin "))->isEnabled());
+    QVERIFY(!findAction(menu->actions(), QStringLiteral("Discard the Unkeyed Change"))->isEnabled());
+    const int undo = document.undoStack()->count();
+    findAction(menu->actions(), QStringLiteral("Pin ") + link)->trigger();
+    menu->close();
+    QVERIFY(!document.pinOf(document.selectedLink()).empty());
+    QCOMPARE(document.undoStack()->count(), undo + 1);
+    document.undoStack()->undo();
+    QVERIFY(document.pinOf(document.selectedLink()).empty());
+
+    // Select Parent walks up the chain
+    QMenu* again = w.window.viewportMenu(hand);
+    const int parent = document.model().links[hand].parentLink;
+    findAction(again->actions(), QStringLiteral("Select Parent"))->trigger();
+    QCOMPARE(document.selectedLink(), parent);
+    delete again;
+
+    // an unkeyed change (a move at a time between keys) can be discarded from the menu
+    document.setCurrentTime(0.5 * document.currentClip()->duration);
+    const Task* rHand = document.stack().find("r_hand");
+    document.moveTarget("r_hand", rHand->targetPosition + Eigen::Vector3d(0.0, 0.0, 0.02));
+    QVERIFY(document.hasUnkeyedChange());
+    QMenu* unkeyed = w.window.viewportMenu(-1);
+    QAction* discard = findAction(unkeyed->actions(), QStringLiteral("Discard the Unkeyed Change"));
+    QVERIFY(discard->isEnabled());
+    discard->trigger();
+    QVERIFY(!document.hasUnkeyedChange());
+    delete unkeyed;
+}
+
+QTEST_MAIN(TestEditorFirstHour)
+#include "test_editor_first_hour.moc"
