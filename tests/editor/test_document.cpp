@@ -407,19 +407,21 @@ void TestDocument::undoRefreshesResidualsAndSolver()
     Document& document = w.document();
     TaskTree* tree = w.window.taskPanel()->tree();
     const Eigen::Vector3d start = document.stack().find("r_hand")->targetPosition;
+    // the residual column reads "met", or how far the hand is short with its unit
     const auto residual = [&] { return tree->taskItem("r_hand")->text(3); };
+    const auto centimetres = [&] { return residual().endsWith(QStringLiteral(" cm")) ? residual().chopped(3).toDouble() : 0.0; };
     document.moveTarget("r_hand", start + Eigen::Vector3d(0.0, -0.01, 0.01)); // within reach
-    QVERIFY2(residual().toDouble() < 1e-3, qPrintable(residual()));
+    QCOMPARE(residual(), QStringLiteral("met"));
     const QString reached = w.window.solverPanel()->text();
     document.moveTarget("r_hand", start + Eigen::Vector3d(0.6, 0.0, 0.6)); // far out of reach
-    QVERIFY2(residual().toDouble() > 0.1, qPrintable(residual()));
-    QVERIFY(w.window.solverPanel()->text().contains(QStringLiteral("not reached")));
+    QVERIFY2(centimetres() > 10.0, qPrintable(residual()));
+    QVERIFY(w.window.solverPanel()->text().contains(QStringLiteral("short of its target")));
     document.undoStack()->undo();
     // the rows and the solver panel show the restored pose, not the undone solve
-    QVERIFY2(residual().toDouble() < 1e-3, qPrintable(residual()));
+    QCOMPARE(residual(), QStringLiteral("met"));
     QCOMPARE(w.window.solverPanel()->text(), reached);
     document.undoStack()->redo();
-    QVERIFY2(residual().toDouble() > 0.1, qPrintable(residual()));
+    QVERIFY2(centimetres() > 10.0, qPrintable(residual()));
 }
 
 void TestDocument::sampleOpensAsUntitledCopy()
