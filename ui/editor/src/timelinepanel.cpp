@@ -193,18 +193,16 @@ TimelinePanel::TimelinePanel(QWidget* parent) : QWidget(parent), m_playback(new 
     connect(m_frameRate, &QDoubleSpinBox::valueChanged, this, applyTiming);
     connect(m_clipSpeed, &QDoubleSpinBox::valueChanged, this, applyTiming);
 
-    // where the time is, in playback seconds and frames; wide enough that it never re-wraps
+    // where the time is, in playback seconds and frames (refreshTime keeps its width steady)
     m_time = new QLabel(this);
     m_time->setObjectName(QStringLiteral("timeReadout"));
-    m_time->setMinimumWidth(fontMetrics().horizontalAdvance(tr("%1 s of %2 s · frame %3 / %4").arg(QStringLiteral("00.00"), QStringLiteral("00.00"),
-                                                                                                    QStringLiteral("0000"), QStringLiteral("0000"))));
     group()->addWidget(m_time);
 
     // the feasibility verdict and its fix
     QHBoxLayout* feasibility = group();
     m_verdict = new QLabel(this);
     m_verdict->setObjectName(QStringLiteral("feasibilityVerdict"));
-    m_verdict->setMinimumWidth(fontMetrics().horizontalAdvance(tr("✗ %n violation(s)", nullptr, 99) + tr(" (checking…)")));
+    m_verdict->setMinimumWidth(fontMetrics().horizontalAdvance(tr("✗ %n violation(s)", nullptr, 99)));
     feasibility->addWidget(m_verdict);
     m_fix = button(feasibility, tr("Fix timing"), tr("Slow the clip down uniformly until every velocity and acceleration limit holds"),
                    QStyle::SP_CustomBase, [this] { fixTiming(); });
@@ -232,8 +230,9 @@ void TimelinePanel::resizeEvent(QResizeEvent* event)
 
 void TimelinePanel::fitControls()
 {
-    // the rows the controls wrap into at this width set the height they keep
-    const int height = m_flow->heightForWidth(m_controls->width() > 0 ? m_controls->width() : width());
+    // the rows the controls wrap into at this width set the height they keep; before the panel is
+    // laid out its width means nothing: one row until then, or the dock would start tall
+    const int height = m_flow->heightForWidth(isVisible() ? m_controls->width() : QWIDGETSIZE_MAX);
     if (m_controls->minimumHeight() != height)
         m_controls->setMinimumHeight(height);
 }
@@ -308,6 +307,12 @@ void TimelinePanel::refreshTime()
     // what playing shows: seconds and frames of playback, so a slowed clip reads longer
     const double t = m_document->currentTime() / clip->speed;
     const double end = clip->playbackDuration();
+    // as wide as the clip's end needs, so that playing never re-wraps the controls
+    const QString widest = tr("%1 s of %2 s · frame %3 / %4").arg(end, 0, 'f', 2).arg(end, 0, 'f', 2).arg(std::lround(end * clip->frameRate)).arg(std::lround(end * clip->frameRate));
+    if (const int width = m_time->fontMetrics().horizontalAdvance(widest); m_time->minimumWidth() != width) {
+        m_time->setMinimumWidth(width);
+        fitControls();
+    }
     m_time->setText(tr("%1 s of %2 s · frame %3 / %4")
                         .arg(t, 0, 'f', 2)
                         .arg(end, 0, 'f', 2)
