@@ -191,23 +191,35 @@ void TestEditorFirstHour::timelineControlsAreInView()
                                       w.child<QCheckBox>("autoKey"),           w.child<QLabel>("feasibilityVerdict"),
                                       w.child<QLabel>("timeReadout"),          panel->newClipButton(),
                                       w.child<QToolButton>("playButton"),      panel->clipBox()};
+    const auto verifyInView = [&](const QString& when) {
+        for (QWidget* control : controls) {
+            QVERIFY(control);
+            const QString name = (control->objectName().isEmpty() ? control->metaObject()->className() : control->objectName()) + QLatin1Char(' ') + when;
+            QVERIFY2(control->isVisible(), qPrintable(name + QStringLiteral(": hidden")));
+            const QRect inDock(control->mapTo(dock, QPoint(0, 0)), control->size());
+            QVERIFY2(dock->rect().contains(inDock), qPrintable(QStringLiteral("%1: at %2,%3 %4×%5, outside the dock's %6×%7")
+                                                                   .arg(name)
+                                                                   .arg(inDock.x())
+                                                                   .arg(inDock.y())
+                                                                   .arg(inDock.width())
+                                                                   .arg(inDock.height())
+                                                                   .arg(dock->width())
+                                                                   .arg(dock->height())));
+            // the wrapped rows leave the track its own place
+            QVERIFY2(inDock.bottom() < panel->view()->mapTo(dock, QPoint(0, 0)).y(), qPrintable(name + QStringLiteral(": overlaps the track")));
+        }
+    };
+    // while the first check runs ("checking…"), and when its verdict is in
+    Window::settle();
+    verifyInView(QStringLiteral("while checking"));
     QVERIFY(checked(w.window));
-    for (QWidget* control : controls) {
-        QVERIFY(control);
-        const QString name = control->objectName().isEmpty() ? control->metaObject()->className() : control->objectName();
-        QVERIFY2(control->isVisible(), qPrintable(name + QStringLiteral(" is hidden")));
-        const QRect inDock(control->mapTo(dock, QPoint(0, 0)), control->size());
-        QVERIFY2(dock->rect().contains(inDock), qPrintable(QStringLiteral("%1 at %2,%3 %4×%5 is outside the dock's %6×%7")
-                                                               .arg(name)
-                                                               .arg(inDock.x())
-                                                               .arg(inDock.y())
-                                                               .arg(inDock.width())
-                                                               .arg(inDock.height())
-                                                               .arg(dock->width())
-                                                               .arg(dock->height())));
-        // nothing sits on top of another: the wrapped rows leave each control its own place
-        QVERIFY2(inDock.bottom() < panel->view()->mapTo(dock, QPoint(0, 0)).y(), qPrintable(name + QStringLiteral(" overlaps the track")));
-    }
+    verifyInView(QStringLiteral("after the check"));
+    // an edit makes the verdict stale ("✓ feasible (checking…)", a longer text): still in view
+    w.child<QDoubleSpinBox>("clipFrameRate")->setValue(25.0);
+    Window::settle();
+    verifyInView(QStringLiteral("after an edit"));
+    QVERIFY(checked(w.window));
+    verifyInView(QStringLiteral("after the second check"));
     QVERIFY(w.child<QLabel>("feasibilityVerdict")->text().contains(QStringLiteral("feasible")));
     // the track keeps room for its ruler and keys
     QVERIFY(panel->view()->height() >= panel->view()->minimumSizeHint().height());

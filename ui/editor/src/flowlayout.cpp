@@ -52,7 +52,11 @@ QSize FlowLayout::sizeHint() const
 void FlowLayout::setGeometry(const QRect& rect)
 {
     QLayout::setGeometry(rect);
-    arrange(rect, true);
+    const int height = arrange(rect, true);
+    // the owner keeps the rows' height, whatever changed them (its width, a longer label, a shown
+    // button); set after this layout pass, not inside it
+    if (QWidget* owner = parentWidget(); owner && owner->minimumHeight() != height)
+        QMetaObject::invokeMethod(owner, [owner, height] { owner->setMinimumHeight(height); }, Qt::QueuedConnection);
 }
 
 int FlowLayout::arrange(const QRect& rect, bool place) const

@@ -1,7 +1,8 @@
 #pragma once
 // A layout that places its items left to right and wraps them onto the next row when the width
 // runs out (Qt's flow layout example, trimmed): the timeline's controls stay on screen in a
-// narrow dock instead of hiding behind a tool bar's extension button.
+// narrow dock instead of hiding behind a tool bar's extension button. The widget it lays out keeps
+// the rows' height as its minimum height.
 
 #include <QLayout>
 #include <QList>

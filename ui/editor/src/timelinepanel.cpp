@@ -19,7 +19,6 @@
 #include <QLabel>
 #include <QMenu>
 #include <QProgressDialog>
-#include <QResizeEvent>
 #include <QStyle>
 #include <QAction>
 #include <QToolButton>
@@ -210,7 +209,6 @@ TimelinePanel::TimelinePanel(QWidget* parent) : QWidget(parent), m_playback(new 
     m_fixAction = new QAction(tr("Fix timing"), this);
     connect(m_fixAction, &QAction::changed, m_fix, [this] {
         m_fix->setVisible(m_fixAction->isVisible());
-        fitControls();
     });
     connect(m_fixAction, &QAction::triggered, this, &TimelinePanel::fixTiming);
     m_fixAction->setVisible(false);
@@ -220,21 +218,6 @@ TimelinePanel::TimelinePanel(QWidget* parent) : QWidget(parent), m_playback(new 
         m_play->setIcon(style()->standardIcon(m_playback->isPlaying() ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
         m_play->setText(m_playback->isPlaying() ? tr("Pause") : tr("Play"));
     });
-}
-
-void TimelinePanel::resizeEvent(QResizeEvent* event)
-{
-    QWidget::resizeEvent(event);
-    fitControls();
-}
-
-void TimelinePanel::fitControls()
-{
-    // the rows the controls wrap into at this width set the height they keep; before the panel is
-    // laid out its width means nothing: one row until then, or the dock would start tall
-    const int height = m_flow->heightForWidth(isVisible() ? m_controls->width() : QWIDGETSIZE_MAX);
-    if (m_controls->minimumHeight() != height)
-        m_controls->setMinimumHeight(height);
 }
 
 void TimelinePanel::newClip()
@@ -293,7 +276,6 @@ void TimelinePanel::refreshClips()
     m_frameRate->setEnabled(current);
     m_clipSpeed->setEnabled(current);
     m_updating = false;
-    fitControls();
     refreshTime();
 }
 
@@ -309,10 +291,8 @@ void TimelinePanel::refreshTime()
     const double end = clip->playbackDuration();
     // as wide as the clip's end needs, so that playing never re-wraps the controls
     const QString widest = tr("%1 s of %2 s · frame %3 / %4").arg(end, 0, 'f', 2).arg(end, 0, 'f', 2).arg(std::lround(end * clip->frameRate)).arg(std::lround(end * clip->frameRate));
-    if (const int width = m_time->fontMetrics().horizontalAdvance(widest); m_time->minimumWidth() != width) {
+    if (const int width = m_time->fontMetrics().horizontalAdvance(widest); m_time->minimumWidth() != width)
         m_time->setMinimumWidth(width);
-        fitControls();
-    }
     m_time->setText(tr("%1 s of %2 s · frame %3 / %4")
                         .arg(t, 0, 'f', 2)
                         .arg(end, 0, 'f', 2)

@@ -158,11 +158,7 @@ public:
     // A new clip named "clip", "clip 2", … with one key of the current pose (the + button).
     void newClip();
 
-protected:
-    void resizeEvent(QResizeEvent* event) override;
-
 private:
-    void fitControls();
     void refreshClips();
     void refreshTime();
     void refreshFeasibility();
