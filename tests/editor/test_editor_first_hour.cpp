@@ -491,16 +491,21 @@ void TestEditorFirstHour::selectingALinkKeepsTheTreeInPlace()
     auto* tree = w.window.findChild<RobotTreePanel*>();
     QScrollBar* sideways = tree->horizontalScrollBar();
     QVERIFY2(sideways->maximum() > 0, "the tree fits its dock: nothing could scroll sideways");
-    sideways->setValue(0);
+    // the user scrolled right to read the Type column
+    const int position = sideways->maximum();
+    sideways->setValue(position);
     Document& document = w.document();
-    for (const char* link : {"r_hand", "l_hand", "camera", "r_sole"}) {
+    // selections from the view, near the root and deep down, leave it where it is
+    for (const char* link : {"torso", "r_hand", "l_hand", "camera", "r_sole"}) {
         document.selectLink(document.model().findLink(link));
-        QCOMPARE(sideways->value(), 0);
+        QVERIFY(tree->currentItem());
+        QVERIFY2(sideways->value() == position, qPrintable(QString("selecting %1 scrolled the tree to %2 (was %3)").arg(link).arg(sideways->value()).arg(position)));
     }
-    // a click on a deep row selects it and leaves the tree where it was
-    QTreeWidgetItem* deep = tree->currentItem();
-    QVERIFY(deep);
-    tree->scrollToItem(deep);
+    // and so does choosing a row by its Type cell
+    sideways->setValue(0);
+    QTreeWidgetItem* row = tree->topLevelItem(0)->child(0);
+    QVERIFY(row);
+    tree->setCurrentItem(row, 1);
     QCOMPARE(sideways->value(), 0);
 }
 
