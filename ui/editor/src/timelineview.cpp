@@ -209,10 +209,12 @@ void TimelineView::paintEvent(QPaintEvent*)
     }
     const double speed = c->speed > 0.0 ? c->speed : 1.0;
     if (std::abs(speed - 1.0) > 1e-9) {
-        const QString caption = tr("plays %1 s at ×%2").arg(c->playbackDuration(), 0, 'f', 2).arg(speed, 0, 'g', 3);
-        const QRectF box(w - Margin - painter.fontMetrics().horizontalAdvance(caption) - 8, 0, painter.fontMetrics().horizontalAdvance(caption) + 8, ruler - 8);
-        painter.fillRect(box, colors.color(QPalette::AlternateBase));
-        painter.drawText(box, Qt::AlignCenter, caption);
+        // under the feasibility band, right-aligned: the ruler's labels stay readable
+        const QString caption = tr("ruler in playback seconds: %1 s of clip time play in %2 s at ×%3")
+                                    .arg(c->duration, 0, 'f', 2)
+                                    .arg(c->playbackDuration(), 0, 'f', 2)
+                                    .arg(speed, 0, 'g', 3);
+        painter.drawText(QRectF(Margin, track + 26, w - 2 * Margin, painter.fontMetrics().height()), Qt::AlignRight | Qt::AlignVCenter, caption);
     }
 
     // segments: a bar per segment, solid for task space, thin for joint space
