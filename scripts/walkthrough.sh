@@ -13,8 +13,8 @@ source_dir=$(cd "$(dirname "$0")/.." && pwd)
 build_dir=$(cd "$source_dir" && realpath "${MARIONETTE_BUILD_DIR:-build}")
 editor="$build_dir/app/marionette"
 [ -x "$editor" ] || { echo "walkthrough: $editor is missing; build first (bash scripts/build.sh)" >&2; exit 1; }
-for tool in xvfb-run xdotool import; do
-  command -v "$tool" > /dev/null || { echo "walkthrough: $tool is missing" >&2; exit 1; }
+for program in xvfb-run xdotool import; do
+  command -v "$program" > /dev/null || { echo "walkthrough: $program is missing" >&2; exit 1; }
 done
 mkdir -p "$1"
 out_dir=$(realpath "$1")

@@ -1,4 +1,4 @@
-// The main window's posing helpers (mirror, copy, paste, reset, the mirror mapping) and the
+// The main window's posing commands (mirror, copy, paste, reset, the mirror mapping) and the
 // viewport's context menu.
 #include "marionette/editor/mainwindow.hpp"
 
