@@ -27,9 +27,17 @@ add_library(marionette_editor STATIC
   src/propertiespanel.cpp
   src/solverpanel.cpp
   src/mainwindow.cpp
+  src/mainwindowposing.cpp
+  src/mainwindowanimation.cpp
   src/support.cpp
   src/analysis.cpp
-  src/timeline.cpp
+  src/playback.cpp
+  src/timelineview.cpp
+  src/timelinepanel.cpp
+  include/marionette/editor/wording.hpp
+  src/wording.cpp
+  src/flowlayout.hpp
+  src/flowlayout.cpp
   src/curves.cpp
   src/exportdialog.cpp
   src/autosave.cpp

@@ -33,6 +33,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QLabel>
+#include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
@@ -92,6 +93,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_viewport(new Vi
         m_progress->setVisible(loading);
         m_cancelLoad->setVisible(loading);
         m_progress->setValue(int(progress * 100));
+    });
+    connect(m_viewport, &Viewport::contextMenuRequested, this, [this](const QPoint& globalPosition, int link) {
+        QMenu* menu = viewportMenu(link);
+        menu->setAttribute(Qt::WA_DeleteOnClose);
+        menu->popup(globalPosition);
     });
     connect(m_viewport, &Viewport::message, this, [this](const QString& text) { statusBar()->showMessage(text, 8000); });
     connect(m_viewport, &Viewport::hoveredLinkChanged, this, [this](int link) {
@@ -190,7 +196,8 @@ void MainWindow::createActions()
     });
     m_recentMenu = file->addMenu(tr("Open &Recent"));
     QAction* saveAction = action(file, tr("&Save"), QKeySequence::Save, [this] { save(); });
-    action(file, tr("Save &As…"), QKeySequence::SaveAs, [this] { saveAs(); });
+    // explicit: the platform's SaveAs binding is empty on some desktops
+    action(file, tr("Save &As…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), [this] { saveAs(); });
     file->addSeparator();
     action(file, tr("&Import Motion…"), QKeySequence(), [this] {
         if (const QString path = importMotionInteractively(this, m_document.get(), m_packagePaths); !path.isEmpty())
@@ -262,6 +269,11 @@ void MainWindow::createActions()
     toggle(tr("Link &Names"), QKeySequence(Qt::Key_N), &ViewportOptions::showLinkNames);
     toggle(tr("Translate / Rotate &Gizmo"), QKeySequence(), &ViewportOptions::showGizmo);
     m_viewMenu->addSeparator();
+    // every dock, so that a closed panel can be shown again
+    QMenu* panels = m_viewMenu->addMenu(tr("&Panels"));
+    panels->setObjectName(QStringLiteral("panelsMenu"));
+    for (QDockWidget* dock : findChildren<QDockWidget*>())
+        panels->addAction(dock->toggleViewAction());
     createAnimationMenu();
 
     QMenu* robot = menuBar()->addMenu(tr("&Robot"));
@@ -488,102 +500,6 @@ void MainWindow::updateRecentMenu()
     m_recentMenu->setEnabled(!recent.isEmpty());
 }
 
-// ---- posing helpers -------------------------------------------------------------------------
-
-void MainWindow::mirrorPose()
-{
-    if (m_document)
-        m_document->setPose(marionette::mirrorPose(m_document->model(), m_document->mirrorMap(), m_document->configuration()), tr("Mirror pose"));
-}
-
-void MainWindow::copyPose()
-{
-    if (!m_document)
-        return;
-    QJsonObject pose;
-    const Model& model = m_document->model();
-    for (int d = 0; d < model.dofCount(); ++d)
-        pose.insert(QString::fromStdString(model.joints[model.dofJoints[d]].name), m_document->configuration()[d]);
-    QApplication::clipboard()->setText(QString::fromUtf8(QJsonDocument(pose).toJson(QJsonDocument::Compact)));
-    statusBar()->showMessage(tr("Pose copied (joint values in rad or m)"), 3000);
-}
-
-void MainWindow::pastePose()
-{
-    if (!m_document)
-        return;
-    const QJsonObject pose = QJsonDocument::fromJson(QApplication::clipboard()->text().toUtf8()).object();
-    if (pose.isEmpty()) {
-        statusBar()->showMessage(tr("The clipboard holds no pose"), 3000);
-        return;
-    }
-    Eigen::VectorXd q = m_document->configuration();
-    int matched = 0;
-    for (auto it = pose.begin(); it != pose.end(); ++it) {
-        const int dof = m_document->model().findDof(it.key().toStdString());
-        if (dof >= 0 && it.value().isDouble()) {
-            q[dof] = it.value().toDouble();
-            ++matched;
-        }
-    }
-    if (matched == 0) {
-        statusBar()->showMessage(tr("No joint of the clipboard's pose belongs to this robot"), 3000);
-        return;
-    }
-    m_document->setPose(q, tr("Paste pose"));
-}
-
-void MainWindow::resetPose(bool restPose)
-{
-    if (!m_document)
-        return;
-    const Model& model = m_document->model();
-    Eigen::VectorXd q = model.clamp(Eigen::VectorXd::Zero(model.dofCount()));
-    if (restPose) {
-        for (const Task& task : m_document->stack().tasks)
-            if (task.kind == TaskKind::Posture && task.restPose.size() == model.dofCount())
-                q = task.restPose;
-    }
-    m_document->setPose(q, restPose ? tr("Reset to rest pose") : tr("Reset to zero pose"));
-}
-
-void MainWindow::editMirrorMapping()
-{
-    if (!m_document)
-        return;
-    const Model& model = m_document->model();
-    QDialog dialog(this);
-    dialog.setWindowTitle(tr("Mirror mapping"));
-    auto* layout = new QVBoxLayout(&dialog);
-    layout->addWidget(new QLabel(tr("Pairs of joints that mirror each other (left ↔ right). Edit a name to change a pair."), &dialog));
-    auto* table = new QTableWidget(&dialog);
-    const auto pairs = mirrorPairs(model, m_document->mirrorMap());
-    table->setColumnCount(2);
-    table->setHorizontalHeaderLabels({tr("Joint"), tr("Mirrors")});
-    table->setRowCount(int(pairs.size()) + 4);
-    for (int row = 0; row < int(pairs.size()); ++row) {
-        table->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(pairs[row].first)));
-        table->setItem(row, 1, new QTableWidgetItem(QString::fromStdString(pairs[row].second)));
-    }
-    table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
-    layout->addWidget(table);
-    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
-    connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
-    connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
-    layout->addWidget(buttons);
-    dialog.resize(480, 420);
-    if (dialog.exec() != QDialog::Accepted)
-        return;
-    std::vector<std::pair<std::string, std::string>> edited;
-    for (int row = 0; row < table->rowCount(); ++row) {
-        const QTableWidgetItem* a = table->item(row, 0);
-        const QTableWidgetItem* b = table->item(row, 1);
-        if (a && b && !a->text().isEmpty() && !b->text().isEmpty())
-            edited.emplace_back(a->text().toStdString(), b->text().toStdString());
-    }
-    m_document->setMirrorMap(mirrorMapFromPairs(model, edited));
-}
-
 // ---- window events --------------------------------------------------------------------------
 
 void MainWindow::closeEvent(QCloseEvent* event)
@@ -614,141 +530,6 @@ void MainWindow::dropEvent(QDropEvent* event)
         const QString path = urls.first().toLocalFile();
         QMetaObject::invokeMethod(this, [this, path] { openFile(path); }, Qt::QueuedConnection);
     }
-}
-
-// ---- animation ------------------------------------------------------------------------------
-
-void MainWindow::createAnimationMenu()
-{
-    QMenu* menu = menuBar()->addMenu(tr("&Animation"));
-    // playing draws as a drag does: fluid first, full quality when it stops
-    connect(m_timelinePanel->playback(), &Playback::stateChanged, this, [this] { m_viewport->setInteractive(m_timelinePanel->playback()->isPlaying()); });
-    const auto action = [this, menu](const QString& text, const QKeySequence& shortcut, auto&& slot) {
-        QAction* a = menu->addAction(text);
-        a->setShortcut(shortcut);
-        connect(a, &QAction::triggered, this, slot);
-        return a;
-    };
-    Playback* playback = m_timelinePanel->playback();
-    action(tr("&Play / Pause"), QKeySequence(Qt::Key_Space), [playback] { playback->togglePlay(); });
-    action(tr("&Stop"), QKeySequence(Qt::SHIFT | Qt::Key_Space), [playback] { playback->stop(); });
-    action(tr("Previous &Frame"), QKeySequence(Qt::Key_Comma), [playback] { playback->stepFrame(-1); });
-    action(tr("&Next Frame"), QKeySequence(Qt::Key_Period), [playback] { playback->stepFrame(1); });
-    action(tr("Previous &Key"), QKeySequence(Qt::Key_BracketLeft), [playback] { playback->stepKey(-1); });
-    action(tr("Next K&ey"), QKeySequence(Qt::Key_BracketRight), [playback] { playback->stepKey(1); });
-    menu->addSeparator();
-    action(tr("&Key the Pose"), QKeySequence(Qt::Key_K), [this] {
-        if (m_document && m_document->currentClip())
-            m_document->addKey(m_timelinePanel->view()->snap(m_document->currentTime()));
-    });
-    action(tr("&Discard Unkeyed Change"), QKeySequence(Qt::ALT | Qt::Key_K), [this] {
-        if (m_document)
-            m_document->discardUnkeyedChange();
-    });
-    QAction* autoKey = menu->addAction(tr("&Auto-key"));
-    autoKey->setCheckable(true);
-    autoKey->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_K));
-    connect(autoKey, &QAction::toggled, this, [this](bool on) {
-        if (auto* box = m_timelinePanel->findChild<QCheckBox*>(QStringLiteral("autoKey")))
-            box->setChecked(on);
-    });
-    if (auto* box = m_timelinePanel->findChild<QCheckBox*>(QStringLiteral("autoKey")))
-        connect(box, &QCheckBox::toggled, autoKey, &QAction::setChecked);
-    action(tr("Delete Selected Keys"), QKeySequence(), [this] { m_timelinePanel->view()->deleteKeys(); });
-    menu->addSeparator();
-    action(tr("Play Range &Start Here"), QKeySequence(Qt::Key_I), [this, playback] {
-        if (m_document && m_document->currentClip())
-            playback->setRange(std::pair{m_document->currentTime(), playback->range() ? playback->range()->second : m_document->currentClip()->duration});
-    });
-    action(tr("Play Range &End Here"), QKeySequence(Qt::Key_O), [this, playback] {
-        if (m_document && m_document->currentClip())
-            playback->setRange(std::pair{playback->range() ? playback->range()->first : 0.0, m_document->currentTime()});
-    });
-    action(tr("&Clear Play Range"), QKeySequence(Qt::ALT | Qt::Key_O), [playback] { playback->setRange(std::nullopt); });
-    menu->addSeparator();
-    QMenu* onion = menu->addMenu(tr("&Onion Skin"));
-    auto* group = new QActionGroup(this);
-    std::vector<std::pair<QAction*, OnionSkin>> modes;
-    for (const auto& [text, mode, key] : {std::tuple{tr("&Off"), OnionSkin::Off, QKeySequence()},
-                                          std::tuple{tr("Neighbouring &Keys"), OnionSkin::Keys, QKeySequence(Qt::Key_G)},
-                                          std::tuple{tr("±N &Frames"), OnionSkin::Frames, QKeySequence()}}) {
-        QAction* a = onion->addAction(text);
-        a->setCheckable(true);
-        a->setChecked(mode == m_onionSkin);
-        a->setShortcut(key);
-        a->setActionGroup(group);
-        modes.emplace_back(a, mode);
-    }
-    for (const auto& [a, mode] : modes) {
-        const OnionSkin chosen = mode;
-        connect(a, &QAction::triggered, this, [this, chosen, modes] {
-            // G switches the key ghosts on and off
-            setOnionSkin(chosen == OnionSkin::Keys && m_onionSkin == OnionSkin::Keys ? OnionSkin::Off : chosen, m_onionFrames);
-            for (const auto& [other, otherMode] : modes)
-                other->setChecked(otherMode == m_onionSkin);
-        });
-    }
-    onion->addSeparator();
-    onion->addAction(tr("Frames…"), this, [this] {
-        bool ok = false;
-        const int frames = QInputDialog::getInt(this, tr("Onion skin"), tr("Ghosts this many frames before and after the current time:"), m_onionFrames, 1,
-                                                30, 1, &ok);
-        if (ok)
-            setOnionSkin(OnionSkin::Frames, frames);
-    });
-    QAction* paths = menu->addAction(tr("Effector &Paths"));
-    paths->setCheckable(true);
-    paths->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_G));
-    connect(paths, &QAction::toggled, this, &MainWindow::setShowPaths);
-    menu->addSeparator();
-    action(tr("Fix &Timing"), QKeySequence(), [this] { m_timelinePanel->fixTiming(); });
-    action(tr("E&xport Trajectory…"), QKeySequence(Qt::CTRL | Qt::Key_E), [this] { exportTrajectory(); });
-}
-
-void MainWindow::setOnionSkin(OnionSkin mode, int frames)
-{
-    m_onionSkin = mode;
-    m_onionFrames = std::clamp(frames, 1, 30);
-    updateOnionSkin();
-}
-
-void MainWindow::setShowPaths(bool on)
-{
-    m_showPaths = on;
-    updateOnionSkin();
-}
-
-void MainWindow::updateOnionSkin()
-{
-    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
-    if (!clip || clip->keyframes.empty() || (m_onionSkin == OnionSkin::Off && !m_showPaths)) {
-        // nothing to draw: no work on every frame of playback
-        if (!m_viewport->ghosts().empty())
-            m_viewport->setGhosts({});
-        if (!m_viewport->paths().empty())
-            m_viewport->setPaths({});
-        return;
-    }
-    // the background bake's frames when they are the current clip's
-    const auto latest = m_analysis->latest();
-    const bool current = latest && latest->clipId == clip->id && latest->error.empty() && latest->baked.frameCount() > 0;
-    const BakedClip* baked = current ? &latest->baked : nullptr;
-    const OnionSkinMode mode = m_onionSkin == OnionSkin::Keys ? OnionSkinMode::Keys : m_onionSkin == OnionSkin::Frames ? OnionSkinMode::Frames : OnionSkinMode::Off;
-    m_viewport->setGhosts(onionSkinGhosts(*m_document, *clip, baked, mode, m_onionFrames));
-    std::vector<Path> paths;
-    if (m_showPaths && m_document->selectedLink() >= 0)
-        paths.push_back(effectorPath(*m_document, *clip, baked, m_document->selectedLink()));
-    m_viewport->setPaths(std::move(paths));
-}
-
-void MainWindow::exportTrajectory()
-{
-    if (!m_document || m_document->clips().empty()) {
-        showError(tr("Nothing to export"), tr("The project has no clip: add one on the timeline first."));
-        return;
-    }
-    ExportDialog dialog(*m_document, this);
-    dialog.exec();
 }
 
 bool MainWindow::offerRecovery()

@@ -11,6 +11,7 @@
 
 #include <QElapsedTimer>
 #include <QTimer>
+#include <QString>
 #include <QWidget>
 
 #include <optional>
@@ -90,6 +91,8 @@ public:
     QPointF keyPosition(const std::string& keyId) const;
     int keyTrackY() const;
     int rulerHeight() const { return 22; }
+    // The ruler's labels: widget x and text, in seconds of playback (clip time / speed).
+    std::vector<std::pair<double, QString>> rulerLabels() const;
     // Clip time snapped to the clip's frame grid.
     double snap(double time) const;
 
@@ -132,6 +135,9 @@ private:
     std::vector<Keyframe> m_clipboard;
 };
 
+class FlowLayout;
+
+// The timeline dock: its controls, in groups that wrap to fit the dock's width, above the track.
 class TimelinePanel : public QWidget {
     Q_OBJECT
 public:
@@ -144,9 +150,13 @@ public:
     QComboBox* clipBox() const { return m_clips; }
     QToolButton* fixTimingButton() const { return m_fix; }
     QAction* fixTimingAction() const { return m_fixAction; } // shown when the clip is too fast
+    QToolButton* newClipButton() const { return m_newClip; }
+    QWidget* controls() const { return m_controls; }
 
     // Applies the feasibility check's time-scaling fix to the current clip (one undo entry).
     void fixTiming();
+    // A new clip named "clip", "clip 2", … with one key of the current pose (the + button).
+    void newClip();
 
 private:
     void refreshClips();
@@ -157,12 +167,16 @@ private:
     ClipAnalysis* m_analysis = nullptr;
     Playback* m_playback = nullptr;
     TimelineView* m_view = nullptr;
+    QWidget* m_controls = nullptr;
+    FlowLayout* m_flow = nullptr;
     QComboBox* m_clips = nullptr;
+    QToolButton* m_newClip = nullptr;
     QToolButton* m_play = nullptr;
     QComboBox* m_mode = nullptr;
     QComboBox* m_speed = nullptr;
     QDoubleSpinBox* m_duration = nullptr;
     QDoubleSpinBox* m_frameRate = nullptr;
+    QDoubleSpinBox* m_clipSpeed = nullptr;
     QCheckBox* m_autoKey = nullptr;
     QLabel* m_time = nullptr;
     QLabel* m_verdict = nullptr;

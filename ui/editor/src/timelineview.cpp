@@ -1,31 +1,19 @@
+// The timeline's track: the ruler, the key markers and segments, the feasibility band, and the
+// mouse and keyboard gestures on them.
 #include "marionette/editor/timeline.hpp"
 
 #include "marionette/editor/analysis.hpp"
 #include "marionette/editor/document.hpp"
-
-#include <marionette/solver.hpp>
+#include "marionette/editor/wording.hpp"
 
 #include <QApplication>
-#include <QCheckBox>
-#include <QComboBox>
 #include <QContextMenuEvent>
-#include <QDoubleSpinBox>
-#include <QFutureWatcher>
-#include <QHBoxLayout>
 #include <QHelpEvent>
-#include <QInputDialog>
 #include <QKeyEvent>
-#include <QLabel>
 #include <QMenu>
 #include <QMouseEvent>
 #include <QPainter>
-#include <QProgressDialog>
-#include <QStyle>
-#include <QToolBar>
-#include <QToolButton>
 #include <QToolTip>
-#include <QVBoxLayout>
-#include <QtConcurrent/QtConcurrentRun>
 
 #include <algorithm>
 #include <cmath>
@@ -64,168 +52,7 @@ QString interpolationLabel(Interpolation interpolation)
     return {};
 }
 
-QString violationText(const Violation& v, double rate)
-{
-    const std::string_view kind = toString(v.kind);
-    return QObject::tr("%1 of %2 from %3 to %4 (playback): worst %5 %6 at %7, limit %8 %6")
-        .arg(QString::fromUtf8(kind.data(), int(kind.size())), QString::fromStdString(v.subject), seconds(v.startTime), seconds(v.endTime))
-        .arg(v.worstValue, 0, 'g', 4)
-        .arg(QString::fromStdString(v.unit))
-        .arg(seconds(v.worstFrame / rate))
-        .arg(v.limit, 0, 'g', 4);
-}
-
 } // namespace
-
-// ---- playback -------------------------------------------------------------------------------
-
-Playback::Playback(QObject* parent) : QObject(parent)
-{
-    m_timer.setInterval(15);
-    m_timer.setTimerType(Qt::PreciseTimer);
-    connect(&m_timer, &QTimer::timeout, this, &Playback::tick);
-}
-
-void Playback::setDocument(Document* document)
-{
-    pause();
-    m_document = document;
-    m_range.reset();
-    emit stateChanged();
-}
-
-void Playback::setSpeed(double speed)
-{
-    m_speed = std::clamp(speed, 0.1, 2.0);
-    emit stateChanged();
-}
-
-void Playback::setRange(std::optional<std::pair<double, double>> range)
-{
-    if (range && range->second < range->first)
-        std::swap(range->first, range->second);
-    if (range && range->second - range->first < 1e-6)
-        range.reset();
-    m_range = range;
-    emit stateChanged();
-}
-
-double Playback::rangeStart() const
-{
-    return m_range ? m_range->first : 0.0;
-}
-
-double Playback::rangeEnd() const
-{
-    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
-    const double end = clip ? clip->duration : 0.0;
-    return m_range ? std::min(m_range->second, end) : end;
-}
-
-void Playback::play()
-{
-    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
-    if (!clip || clip->keyframes.empty())
-        return;
-    m_time = m_document->currentTime();
-    if (m_time < rangeStart() || m_time >= rangeEnd() - 1e-9)
-        m_time = rangeStart();
-    m_direction = 1;
-    m_clock.start();
-    m_timer.start();
-    emit stateChanged();
-}
-
-void Playback::pause()
-{
-    if (!m_timer.isActive())
-        return;
-    m_timer.stop();
-    emit stateChanged();
-}
-
-void Playback::stop()
-{
-    m_timer.stop();
-    if (m_document)
-        m_document->setCurrentTime(rangeStart());
-    emit stateChanged();
-}
-
-void Playback::tick()
-{
-    const double elapsed = m_clock.nsecsElapsed() * 1e-9;
-    m_clock.restart();
-    advance(elapsed);
-}
-
-void Playback::advance(double wallSeconds)
-{
-    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
-    if (!clip)
-        return;
-    const double start = rangeStart(), end = rangeEnd();
-    m_time += m_direction * wallSeconds * clip->speed * m_speed;
-    bool finished = false;
-    if (m_time > end || m_time < start) {
-        switch (m_mode) {
-        case Mode::Once:
-            m_time = std::clamp(m_time, start, end);
-            finished = true;
-            break;
-        case Mode::Loop:
-            m_time = end > start ? start + std::fmod(m_time - start, end - start) : start;
-            break;
-        case Mode::PingPong:
-            m_direction = -m_direction;
-            m_time = m_time > end ? 2 * end - m_time : 2 * start - m_time;
-            m_time = std::clamp(m_time, start, end);
-            break;
-        }
-    }
-    // frames of the clip's grid are what an animator sees
-    const double frame = std::round(m_time * clip->frameRate) / clip->frameRate;
-    m_document->setCurrentTime(finished ? m_time : std::clamp(frame, start, end));
-    if (finished)
-        pause();
-}
-
-void Playback::stepFrame(int frames)
-{
-    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
-    if (!clip)
-        return;
-    pause();
-    const double frame = std::round(m_document->currentTime() * clip->frameRate) + frames;
-    m_document->setCurrentTime(std::clamp(frame / clip->frameRate, 0.0, clip->duration));
-}
-
-void Playback::stepKey(int direction)
-{
-    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
-    if (!clip || clip->keyframes.empty())
-        return;
-    pause();
-    const double now = m_document->currentTime();
-    const Keyframe* target = nullptr;
-    if (direction > 0) {
-        for (const Keyframe& key : clip->keyframes)
-            if (key.time > now + 1e-9) {
-                target = &key;
-                break;
-            }
-    } else {
-        for (auto it = clip->keyframes.rbegin(); it != clip->keyframes.rend(); ++it)
-            if (it->time < now - 1e-9) {
-                target = &*it;
-                break;
-            }
-    }
-    if (target) {
-        m_document->selectKeys({target->id});
-        m_document->setCurrentTime(target->time);
-    }
-}
 
 // ---- the view -------------------------------------------------------------------------------
 
@@ -296,6 +123,26 @@ QPointF TimelineView::keyPosition(const std::string& keyId) const
     return key ? QPointF(xOfTime(key->time), keyTrackY()) : QPointF(-1, -1);
 }
 
+std::vector<std::pair<double, QString>> TimelineView::rulerLabels() const
+{
+    const Clip* c = clip();
+    if (!c)
+        return {};
+    // seconds of playback, so that a clip slowed by Fix timing reads longer
+    const double speed = c->speed > 0.0 ? c->speed : 1.0;
+    const double pxPerPlaybackSecond = (width() - 2 * Margin) / c->playbackDuration();
+    double step = 0.1;
+    for (const double candidate : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 30.0, 60.0}) {
+        step = candidate;
+        if (step * pxPerPlaybackSecond >= 48)
+            break;
+    }
+    std::vector<std::pair<double, QString>> labels;
+    for (int i = 0; i * step <= c->playbackDuration() + 1e-9; ++i)
+        labels.emplace_back(xOfTime(i * step * speed), QString::number(i * step, 'g', 4));
+    return labels;
+}
+
 double TimelineView::snap(double time) const
 {
     const Clip* c = clip();
@@ -330,7 +177,7 @@ void TimelineView::paintEvent(QPaintEvent*)
     const Clip* c = clip();
     if (!c) {
         painter.setPen(colors.color(QPalette::PlaceholderText));
-        painter.drawText(rect(), Qt::AlignCenter, tr("No clip: add one with the + button"));
+        painter.drawText(rect(), Qt::AlignCenter, tr("No clip: add one with the + button above (or Clip ▸ New Clip)"));
         return;
     }
     const int w = width(), h = height();
@@ -355,17 +202,19 @@ void TimelineView::paintEvent(QPaintEvent*)
         for (double t = 0; t <= c->duration + 1e-9; t += frameStep)
             painter.drawLine(QPointF(xOfTime(t), ruler - 4), QPointF(xOfTime(t), ruler));
     }
-    double labelStep = 0.1;
-    for (const double step : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 30.0, 60.0}) {
-        labelStep = step;
-        if (step * pxPerSecond >= 48)
-            break;
-    }
     painter.setPen(colors.color(QPalette::Text));
-    for (double t = 0; t <= c->duration + 1e-9; t += labelStep) {
-        const double x = xOfTime(t);
+    for (const auto& [x, text] : rulerLabels()) {
         painter.drawLine(QPointF(x, ruler - 8), QPointF(x, ruler));
-        painter.drawText(QPointF(x + 2, ruler - 9), QString::number(t, 'g', 4));
+        painter.drawText(QPointF(x + 2, ruler - 9), text);
+    }
+    const double speed = c->speed > 0.0 ? c->speed : 1.0;
+    if (std::abs(speed - 1.0) > 1e-9) {
+        // under the feasibility band, right-aligned: the ruler's labels stay readable
+        const QString caption = tr("ruler in playback seconds: %1 s of clip time play in %2 s at ×%3")
+                                    .arg(c->duration, 0, 'f', 2)
+                                    .arg(c->playbackDuration(), 0, 'f', 2)
+                                    .arg(speed, 0, 'g', 3);
+        painter.drawText(QRectF(Margin, track + 26, w - 2 * Margin, painter.fontMetrics().height()), Qt::AlignRight | Qt::AlignVCenter, caption);
     }
 
     // segments: a bar per segment, solid for task space, thin for joint space
@@ -438,7 +287,7 @@ void TimelineView::paintEvent(QPaintEvent*)
     const double x = xOfTime(m_document->currentTime());
     painter.setPen(QPen(QColor(255, 80, 60), 1.5));
     painter.drawLine(QPointF(x, 0), QPointF(x, h));
-    const QString label = QString::number(m_document->currentTime(), 'f', 2);
+    const QString label = QString::number(m_document->currentTime() / speed, 'f', 2); // playback s, as the ruler
     painter.fillRect(QRectF(x - 18, 0, 36, 13), QColor(255, 80, 60));
     painter.setPen(Qt::white);
     painter.drawText(QRectF(x - 18, 0, 36, 13), Qt::AlignCenter, label);
@@ -707,7 +556,7 @@ bool TimelineView::event(QEvent* event)
             const double time = timeOfX(help->pos().x()) / latest->baked.speed; // playback time
             for (const Violation& v : latest->report.violations)
                 if (time >= v.startTime - 1.0 / latest->baked.rate && time <= v.endTime + 1.0 / latest->baked.rate)
-                    lines << violationText(v, latest->baked.rate);
+                    lines << violationText(v, &m_document->authoredStack(), &m_document->model());
             if (lines.isEmpty())
                 lines << (latest->error.empty() ? tr("Feasible here") : QString::fromStdString(latest->error));
         } else if (const std::string key = keyAt(help->pos()); !key.empty()) {
@@ -723,279 +572,6 @@ bool TimelineView::event(QEvent* event)
         return true;
     }
     return QWidget::event(event);
-}
-
-// ---- the panel ------------------------------------------------------------------------------
-
-TimelinePanel::TimelinePanel(QWidget* parent) : QWidget(parent), m_playback(new Playback(this)), m_view(new TimelineView(this))
-{
-    setObjectName(QStringLiteral("timelinePanel"));
-    m_view->setPlayback(m_playback);
-    auto* layout = new QVBoxLayout(this);
-    layout->setContentsMargins(4, 2, 4, 2);
-    // a tool bar: what does not fit a narrow dock goes behind its extension button
-    auto* bar = new QToolBar(this);
-    bar->setIconSize(QSize(16, 16));
-    bar->setToolButtonStyle(Qt::ToolButtonIconOnly);
-    layout->addWidget(bar);
-    layout->addWidget(m_view, 1);
-
-    const auto button = [this, bar](const QString& text, const QString& tip, QStyle::StandardPixmap icon, auto&& slot) {
-        auto* b = new QToolButton(this);
-        b->setText(text);
-        b->setToolTip(tip);
-        if (icon != QStyle::SP_CustomBase)
-            b->setIcon(style()->standardIcon(icon));
-        b->setAutoRaise(true);
-        if (icon == QStyle::SP_CustomBase)
-            b->setToolButtonStyle(Qt::ToolButtonTextOnly);
-        connect(b, &QToolButton::clicked, this, slot);
-        bar->addWidget(b);
-        return b;
-    };
-
-    m_clips = new QComboBox(this);
-    m_clips->setObjectName(QStringLiteral("clipBox"));
-    m_clips->setMinimumContentsLength(10);
-    m_clips->setToolTip(tr("The clip shown on the timeline"));
-    bar->addWidget(m_clips);
-    connect(m_clips, &QComboBox::activated, this, [this](int index) {
-        if (m_document && index >= 0)
-            m_document->setCurrentClip(m_clips->itemData(index).toString().toStdString());
-    });
-    auto* clipMenu = new QMenu(this);
-    clipMenu->addAction(tr("New Clip…"), this, [this] {
-        bool ok = false;
-        const QString name = QInputDialog::getText(this, tr("New clip"), tr("Name:"), QLineEdit::Normal, tr("clip"), &ok);
-        if (ok && m_document)
-            m_document->addClip(name.toStdString());
-    });
-    clipMenu->addAction(tr("Rename Clip…"), this, [this] {
-        const Clip* clip = m_document ? m_document->currentClip() : nullptr;
-        if (!clip)
-            return;
-        bool ok = false;
-        const QString name = QInputDialog::getText(this, tr("Rename clip"), tr("Name:"), QLineEdit::Normal, QString::fromStdString(clip->name), &ok);
-        if (ok && !name.isEmpty())
-            m_document->renameClip(clip->id, name.toStdString());
-    });
-    clipMenu->addAction(tr("Duplicate Clip"), this, [this] {
-        if (const Clip* clip = m_document ? m_document->currentClip() : nullptr)
-            m_document->duplicateClip(clip->id);
-    });
-    clipMenu->addAction(tr("Delete Clip"), this, [this] {
-        if (const Clip* clip = m_document ? m_document->currentClip() : nullptr)
-            m_document->removeClip(clip->id);
-    });
-    auto* clipButton = new QToolButton(this);
-    clipButton->setText(tr("Clip"));
-    clipButton->setToolTip(tr("Add, rename, duplicate or delete clips"));
-    clipButton->setMenu(clipMenu);
-    clipButton->setPopupMode(QToolButton::InstantPopup);
-    clipButton->setAutoRaise(true);
-    clipButton->setToolButtonStyle(Qt::ToolButtonTextOnly);
-    bar->addWidget(clipButton);
-    bar->addSeparator();
-
-    button(tr("Start"), tr("Stop and go to the start of the play range (Shift+Space)"), QStyle::SP_MediaSkipBackward, [this] { m_playback->stop(); });
-    button(tr("Previous key"), tr("Previous key ([)"), QStyle::SP_MediaSeekBackward, [this] { m_playback->stepKey(-1); });
-    button(tr("Previous frame"), tr("Previous frame (,)"), QStyle::SP_ArrowLeft, [this] { m_playback->stepFrame(-1); });
-    m_play = button(tr("Play"), tr("Play or pause (Space)"), QStyle::SP_MediaPlay, [this] { m_playback->togglePlay(); });
-    m_play->setObjectName(QStringLiteral("playButton"));
-    button(tr("Next frame"), tr("Next frame (.)"), QStyle::SP_ArrowRight, [this] { m_playback->stepFrame(1); });
-    button(tr("Next key"), tr("Next key (])"), QStyle::SP_MediaSeekForward, [this] { m_playback->stepKey(1); });
-
-    m_mode = new QComboBox(this);
-    m_mode->addItem(tr("Once"), int(Playback::Mode::Once));
-    m_mode->addItem(tr("Loop"), int(Playback::Mode::Loop));
-    m_mode->addItem(tr("Ping-pong"), int(Playback::Mode::PingPong));
-    m_mode->setCurrentIndex(1);
-    m_mode->setToolTip(tr("What playback does at the end of the play range"));
-    bar->addWidget(m_mode);
-    connect(m_mode, &QComboBox::activated, this, [this](int index) { m_playback->setMode(Playback::Mode(m_mode->itemData(index).toInt())); });
-
-    m_speed = new QComboBox(this);
-    for (const double speed : {0.1, 0.25, 0.5, 1.0, 1.5, 2.0})
-        m_speed->addItem(QStringLiteral("%1×").arg(speed), speed);
-    m_speed->setCurrentIndex(3);
-    m_speed->setToolTip(tr("Preview speed (on top of the clip's own speed factor)"));
-    bar->addWidget(m_speed);
-    connect(m_speed, &QComboBox::activated, this, [this](int index) { m_playback->setSpeed(m_speed->itemData(index).toDouble()); });
-
-    m_time = new QLabel(this);
-    m_time->setContentsMargins(6, 0, 6, 0);
-    bar->addWidget(m_time);
-    m_verdict = new QLabel(this);
-    m_verdict->setObjectName(QStringLiteral("feasibilityVerdict"));
-    bar->addWidget(m_verdict);
-    m_fix = button(tr("Fix timing"), tr("Slow the clip down uniformly until every velocity and acceleration limit holds"), QStyle::SP_CustomBase,
-                   [this] { fixTiming(); });
-    m_fix->setObjectName(QStringLiteral("fixTiming"));
-    m_fixAction = bar->actions().back();
-    m_fixAction->setVisible(false);
-
-    auto* spacer = new QWidget(this);
-    spacer->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
-    bar->addWidget(spacer);
-
-    m_autoKey = new QCheckBox(tr("Auto-key"), this);
-    m_autoKey->setObjectName(QStringLiteral("autoKey"));
-    m_autoKey->setToolTip(tr("Posing at a time without a key adds one there; otherwise posing edits the selected key"));
-    bar->addWidget(m_autoKey);
-    connect(m_autoKey, &QCheckBox::toggled, this, [this](bool on) {
-        if (m_document)
-            m_document->setAutoKey(on);
-    });
-    button(tr("Key"), tr("Key the current pose and targets at the current time (K)"), QStyle::SP_CustomBase, [this] {
-        if (m_document)
-            m_document->addKey(m_view->snap(m_document->currentTime()));
-    })->setObjectName(QStringLiteral("keyButton"));
-
-    m_duration = new QDoubleSpinBox(this);
-    m_duration->setRange(0.01, 3600);
-    m_duration->setDecimals(3);
-    m_duration->setSuffix(QStringLiteral(" s"));
-    m_duration->setToolTip(tr("Clip duration, seconds of clip time"));
-    m_duration->setKeyboardTracking(false);
-    bar->addWidget(m_duration);
-    m_frameRate = new QDoubleSpinBox(this);
-    m_frameRate->setRange(1, 1000);
-    m_frameRate->setDecimals(2);
-    m_frameRate->setSuffix(QStringLiteral(" fps"));
-    m_frameRate->setToolTip(tr("Frame rate of the timeline's grid, frames per second"));
-    m_frameRate->setKeyboardTracking(false);
-    bar->addWidget(m_frameRate);
-    const auto applyTiming = [this] {
-        const Clip* clip = m_document && !m_updating ? m_document->currentClip() : nullptr;
-        if (clip)
-            m_document->setClipTiming(clip->id, m_duration->value(), m_frameRate->value(), clip->speed, clip->loop);
-    };
-    connect(m_duration, &QDoubleSpinBox::valueChanged, this, applyTiming);
-    connect(m_frameRate, &QDoubleSpinBox::valueChanged, this, applyTiming);
-
-    connect(m_playback, &Playback::stateChanged, this, [this] {
-        m_play->setIcon(style()->standardIcon(m_playback->isPlaying() ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
-        m_play->setText(m_playback->isPlaying() ? tr("Pause") : tr("Play"));
-    });
-}
-
-void TimelinePanel::setDocument(Document* document)
-{
-    if (m_document)
-        disconnect(m_document, nullptr, this, nullptr);
-    m_document = document;
-    m_playback->setDocument(document);
-    m_view->setDocument(document);
-    if (m_document) {
-        connect(m_document, &Document::clipsChanged, this, &TimelinePanel::refreshClips);
-        connect(m_document, &Document::timeChanged, this, &TimelinePanel::refreshTime);
-        connect(m_document, &Document::timeChanged, this, &TimelinePanel::refreshClips);
-        m_document->setAutoKey(m_autoKey->isChecked());
-    }
-    refreshClips();
-    refreshTime();
-    refreshFeasibility();
-}
-
-void TimelinePanel::setAnalysis(ClipAnalysis* analysis)
-{
-    m_analysis = analysis;
-    m_view->setAnalysis(analysis);
-    connect(analysis, &ClipAnalysis::finished, this, &TimelinePanel::refreshFeasibility);
-    connect(analysis, &ClipAnalysis::started, this, &TimelinePanel::refreshFeasibility);
-}
-
-void TimelinePanel::refreshClips()
-{
-    m_updating = true;
-    m_clips->clear();
-    const Clip* current = m_document ? m_document->currentClip() : nullptr;
-    if (m_document) {
-        for (const Clip& clip : m_document->clips())
-            m_clips->addItem(QString::fromStdString(clip.name), QString::fromStdString(clip.id));
-    }
-    if (current) {
-        m_clips->setCurrentIndex(m_clips->findData(QString::fromStdString(current->id)));
-        m_duration->setValue(current->duration);
-        m_frameRate->setValue(current->frameRate);
-    }
-    m_duration->setEnabled(current);
-    m_frameRate->setEnabled(current);
-    m_updating = false;
-    refreshTime();
-}
-
-void TimelinePanel::refreshTime()
-{
-    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
-    if (!clip) {
-        m_time->setText(tr("no clip"));
-        return;
-    }
-    const double t = m_document->currentTime();
-    m_time->setText(tr("%1 s · frame %2 / %3").arg(t, 0, 'f', 3).arg(std::lround(t * clip->frameRate)).arg(std::lround(clip->duration * clip->frameRate)));
-}
-
-void TimelinePanel::refreshFeasibility()
-{
-    const auto latest = m_analysis ? m_analysis->latest() : nullptr;
-    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
-    m_fixAction->setVisible(false);
-    if (!clip || !latest || latest->clipId != clip->id) {
-        m_verdict->setText(clip ? tr("checking…") : QString());
-        return;
-    }
-    const QString stale = m_analysis->isCurrent() ? QString() : tr(" (checking…)");
-    if (!latest->error.empty()) {
-        m_verdict->setText(tr("cannot bake") + stale);
-        m_verdict->setToolTip(QString::fromStdString(latest->error));
-        return;
-    }
-    const FeasibilityReport& report = latest->report;
-    if (report.feasible()) {
-        m_verdict->setText(tr("✓ feasible") + stale);
-        m_verdict->setToolTip(tr("Every joint, velocity, acceleration, balance, loop and task check holds at %1 Hz").arg(report.rate));
-    } else {
-        m_verdict->setText(tr("✗ %n violation(s)", nullptr, int(report.violations.size())) + stale);
-        QStringList lines;
-        for (const Violation& v : report.violations)
-            lines << violationText(v, report.rate);
-        m_verdict->setToolTip(lines.join(QLatin1Char('\n')));
-        m_fixAction->setVisible(report.timingFactor > 1.0 + 1e-9);
-    }
-}
-
-void TimelinePanel::fixTiming()
-{
-    const Clip* clip = m_document ? m_document->currentClip() : nullptr;
-    if (!clip)
-        return;
-    // the fix re-bakes a few times: in a worker, with a progress dialog that can cancel it
-    auto cancel = std::make_shared<std::atomic<bool>>(false);
-    auto model = m_document->modelPointer();
-    const Project project = m_document->project();
-    const Clip copy = *clip;
-    QProgressDialog progress(tr("Scaling the time of '%1'…").arg(QString::fromStdString(clip->name)), tr("Cancel"), 0, 0, this);
-    progress.setWindowModality(Qt::WindowModal);
-    progress.setMinimumDuration(300);
-    QFutureWatcher<std::optional<double>> watcher;
-    connect(&progress, &QProgressDialog::canceled, this, [cancel] { *cancel = true; });
-    connect(&watcher, &QFutureWatcher<std::optional<double>>::finished, &progress, &QProgressDialog::reset);
-    watcher.setFuture(QtConcurrent::run([project, model, copy, cancel]() -> std::optional<double> {
-        Clip scaled = copy;
-        Solver solver(model);
-        BakeOptions options;
-        options.cancelled = [cancel] { return cancel->load(); };
-        auto fix = marionette::fixTiming(project, *model, scaled, solverFunction(solver), options);
-        if (!fix || *cancel)
-            return std::nullopt;
-        return scaled.speed;
-    }));
-    progress.exec();
-    watcher.waitForFinished();
-    const std::optional<double> speed = watcher.result();
-    if (speed && *speed != copy.speed)
-        m_document->setClipSpeed(copy.id, *speed, tr("Fix timing (speed ×%1)").arg(*speed, 0, 'g', 4));
 }
 
 } // namespace marionette::editor
