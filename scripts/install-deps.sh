@@ -6,8 +6,8 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config ccache git
-  # engine: linear algebra, URDF, JSON
-  libeigen3-dev liburdfdom-dev liburdfdom-headers-dev nlohmann-json3-dev
+  # engine: linear algebra, XML, JSON; urdfdom is the reference the URDF reader is tested against
+  libeigen3-dev libtinyxml2-dev liburdfdom-dev liburdfdom-headers-dev nlohmann-json3-dev
   # engine: self-collision distances and convex hulls
   libfcl-dev libqhull-dev
   # engine: ROS 2 trajectory YAML import
@@ -19,6 +19,8 @@ packages=(
   libbenchmark-dev liborocos-kdl-dev libkdl-parser-dev
   # headless runs and screenshots, packaging checks
   xvfb xauth appstream desktop-file-utils dpkg-dev file
+  # the scripted walk through the editor (scripts/walkthrough.sh): mouse and keys, screenshots
+  xdotool imagemagick
   # start-up and scale timings of marionette-cli (scripts/bench-cli.sh)
   hyperfine
   # the editor screenshot of the docs draws its text with a font fontconfig finds
