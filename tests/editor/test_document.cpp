@@ -354,6 +354,13 @@ void TestDocument::ringOnPositionTaskIsOneLabelledStep()
     ready << 0, 0.3, 0, -2.0, 0, 0.84, 0;
     document.setPose(ready, QStringLiteral("ready"));
     const int tool = document.model().findLink("tool0");
+    // the automatic setup's own pose task on the tool would take the ring: this position task alone
+    std::vector<std::string> onTool;
+    for (const Task& task : document.stack().tasks)
+        if (task.link == tool)
+            onTool.push_back(task.id);
+    for (const std::string& id : onTool)
+        document.removeTask(id);
     Task position;
     position.id = "tool";
     position.name = "tool";
@@ -384,7 +391,6 @@ void TestDocument::ringOnPositionTaskIsOneLabelledStep()
 
     // one step, saying what happened to the task, in the undo text and the status bar
     QCOMPARE(document.undoStack()->count(), undoBefore + 1);
-    QEXPECT_FAIL("", "known defect: a bare URDF now gets the automatic robot setup, whose tool task on the arm interferes with this case (see the note of this revision)", Abort);
     QVERIFY(document.stack().find("tool")->kind == TaskKind::Pose);
     QVERIFY(document.authoredStack().find("tool")->kind == TaskKind::Pose);
     const QString text = document.undoStack()->text(document.undoStack()->count() - 1);

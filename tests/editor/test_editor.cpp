@@ -219,7 +219,8 @@ void TestEditor::dropReordersPriorities()
                 return report.residual;
         return -1.0;
     };
-    QEXPECT_FAIL("", "known defect: a bare URDF now gets the automatic robot setup, whose tool task on the arm interferes with this case (see the note of this revision)", Abort);
+    // the setup's rest pose was the last level: it stays last, below both
+    QCOMPARE(document.stack().find("rest")->level, 5);
     QVERIFY(residualOf("near") < 1e-4);
     QVERIFY(residualOf("far") > 0.1);
 
@@ -229,7 +230,7 @@ void TestEditor::dropReordersPriorities()
     QVERIFY(item);
     tree->setCurrentItem(item);
     QTreeWidgetItem* bottom = tree->topLevelItem(tree->topLevelItemCount() - 1);
-    QCOMPARE(TaskTree::levelOf(bottom), 5);
+    QCOMPARE(TaskTree::levelOf(bottom), 6);
     tree->scrollToItem(bottom);
     const QPoint at = tree->visualItemRect(bottom).center();
     std::unique_ptr<QMimeData> mime(tree->model()->mimeData({tree->currentIndex()}));
@@ -242,7 +243,8 @@ void TestEditor::dropReordersPriorities()
     QApplication::sendEvent(window, &move);
     QDropEvent drop(inWindow, Qt::MoveAction, mime.get(), Qt::LeftButton, Qt::NoModifier);
     QApplication::sendEvent(window, &drop);
-    QTRY_COMPARE(document.stack().find("near")->level, 5);
+    QTRY_COMPARE(document.stack().find("near")->level, 6);
+    QCOMPARE(document.stack().find("rest")->level, 7);
     // the conflict now resolves the other way
     QVERIFY(residualOf("far") < 1e-4);
     QVERIFY(residualOf("near") > 0.1);

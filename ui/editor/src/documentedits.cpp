@@ -5,12 +5,15 @@
 
 #include <marionette/bake.hpp>
 
+#include <QCoreApplication>
 #include <QUndoCommand>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <utility>
+#include <vector>
 
 namespace marionette::editor {
 
@@ -177,6 +180,39 @@ void editTasks(DocumentState& state, Edit&& edit)
     edit(state.shown);
 }
 
+// A rest pose covers every joint: a level below it has no freedom left. The rest poses on the
+// last level (as the robot setup places them) stay last when a task is added or moved to their
+// level or below: they move down one past the lowest other task. Returns the new level, 0 when
+// nothing moved.
+std::vector<std::string> lastRestPoses(const TaskStack& stack)
+{
+    int last = 0;
+    for (const Task& task : stack.tasks)
+        if (task.kind != TaskKind::LoopClosure)
+            last = std::max(last, task.level);
+    std::vector<std::string> ids;
+    for (const Task& task : stack.tasks)
+        if (task.kind == TaskKind::Posture && task.level == last)
+            ids.push_back(task.id);
+    return ids;
+}
+
+int keepRestPosesLast(TaskStack& stack, const std::vector<std::string>& restPoses, const std::string& moved)
+{
+    auto isRest = [&](const Task& task) { return task.id != moved && std::find(restPoses.begin(), restPoses.end(), task.id) != restPoses.end(); };
+    int lowest = 0;
+    for (const Task& task : stack.tasks)
+        if (task.kind != TaskKind::LoopClosure && !isRest(task))
+            lowest = std::max(lowest, task.level);
+    int level = 0;
+    for (Task& task : stack.tasks)
+        if (isRest(task) && task.level <= lowest)
+            task.level = level = lowest + 1;
+    return level;
+}
+
+QString restPoseNote(int level) { return level > 0 ? QCoreApplication::translate("Document", " (the rest pose stays last, at level %1)").arg(level) : QString(); }
+
 } // namespace
 
 void Document::moveTarget(const std::string& taskId, const Eigen::Vector3d& targetInBase)
@@ -218,8 +254,13 @@ void Document::addTask(Task task)
     if (task.id.empty() || stack().find(task.id))
         task.id = freshTaskId(task.id.empty() ? std::string(toString(task.kind)) : task.id);
     DocumentState next = state();
-    const QString text = tr("Add task %1").arg(QString::fromStdString(task.name.empty() ? task.id : task.name));
-    editTasks(next, [&](TaskStack& stack) { stack.tasks.push_back(task); });
+    int restLevel = 0;
+    editTasks(next, [&](TaskStack& stack) {
+        const auto restPoses = lastRestPoses(stack);
+        stack.tasks.push_back(task);
+        restLevel = keepRestPosesLast(stack, restPoses, task.id);
+    });
+    const QString text = tr("Add task %1").arg(QString::fromStdString(task.name.empty() ? task.id : task.name)) + restPoseNote(restLevel);
     pushState(text, solvedState(std::move(next)));
 }
 
@@ -247,17 +288,20 @@ void Document::moveTask(const std::string& taskId, int level, int indexInStack)
         return;
     const QString name = QString::fromStdString(it->name.empty() ? it->id : it->name);
     DocumentState next = state();
+    int restLevel = 0;
     editTasks(next, [&](TaskStack& stack) {
         auto& tasks = stack.tasks;
         const auto found = std::find_if(tasks.begin(), tasks.end(), [&](const Task& t) { return t.id == taskId; });
         if (found == tasks.end())
             return;
+        const auto restPoses = lastRestPoses(stack);
         Task moved = *found;
         moved.level = level;
         tasks.erase(found);
         tasks.insert(tasks.begin() + std::clamp(indexInStack, 0, int(tasks.size())), moved);
+        restLevel = keepRestPosesLast(stack, restPoses, taskId);
     });
-    pushState(tr("Move %1 to level %2").arg(name).arg(level), solvedState(std::move(next)));
+    pushState(tr("Move %1 to level %2").arg(name).arg(level) + restPoseNote(restLevel), solvedState(std::move(next)));
 }
 
 void Document::editTask(const Task& task, const QString& text)
