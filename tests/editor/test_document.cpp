@@ -24,6 +24,8 @@
 #include <QTemporaryDir>
 #include <QTreeWidgetItem>
 #include <QUndoStack>
+#include <marionette/editor/samples.hpp>
+
 #include <QtTest>
 
 #include <nlohmann/json.hpp>
@@ -39,6 +41,7 @@ class TestDocument : public QObject {
 
 private slots:
     void initTestCase();
+    void proposedFolderExists();
     void unkeyedEditChangesNoClip();
     void scrubbingLeavesTheProjectUnmodified();
     void previewEqualsBake_data();
@@ -459,6 +462,26 @@ void TestDocument::sampleOpensAsUntitledCopy()
         w.window.autoSave()->discard();
     }
     QCOMPARE(readAll(sample), original);
+}
+
+// A fresh account has no ~/Documents: the folder a save or an export proposes must exist, or
+// the export fails with "cannot create a temporary file".
+void TestDocument::proposedFolderExists()
+{
+    QTemporaryDir home;
+    QVERIFY(home.isValid());
+    // a home without Documents and without user-dirs.dirs: Qt proposes $HOME/Documents
+    const QByteArray savedHome = qgetenv("HOME"), savedConfig = qgetenv("XDG_CONFIG_HOME");
+    qputenv("HOME", home.path().toUtf8());
+    qputenv("XDG_CONFIG_HOME", home.filePath(QStringLiteral("config")).toUtf8());
+    const QString proposed = writableFolderFor(QString());
+    qputenv("HOME", savedHome);
+    if (savedConfig.isEmpty())
+        qunsetenv("XDG_CONFIG_HOME");
+    else
+        qputenv("XDG_CONFIG_HOME", savedConfig);
+    QVERIFY2(proposed.startsWith(home.path()), qPrintable(proposed));
+    QVERIFY2(QFileInfo(proposed).isDir(), qPrintable(proposed));
 }
 
 void TestDocument::secondWindowIsNotACrash()

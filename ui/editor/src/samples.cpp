@@ -36,7 +36,13 @@ QString writableFolderFor(const QString& projectPath)
 {
     if (!projectPath.isEmpty() && !isInSampleFolder(projectPath))
         return QFileInfo(projectPath).absolutePath();
-    return QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation);
+    // the documents folder may not exist yet (a fresh account, a container): it is made on first
+    // use, else the home folder is proposed, so that a save or an export never starts in a folder
+    // that is not there
+    const QString documents = QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation);
+    if (!documents.isEmpty() && QDir().mkpath(documents))
+        return documents;
+    return QDir::homePath();
 }
 
 } // namespace marionette::editor
