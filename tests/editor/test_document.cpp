@@ -4,6 +4,7 @@
 // lock that tells a live second window from a crashed one.
 
 #include "dialogs.hpp"
+#include "documenthelpers.hpp"
 #include "testsupport.hpp"
 
 #include <marionette/bake.hpp>
@@ -358,12 +359,7 @@ void TestDocument::ringOnPositionTaskIsOneLabelledStep()
     document.setPose(ready, QStringLiteral("ready"));
     const int tool = document.model().findLink("tool0");
     // the automatic setup's own pose task on the tool would take the ring: this position task alone
-    std::vector<std::string> onTool;
-    for (const Task& task : document.stack().tasks)
-        if (task.link == tool)
-            onTool.push_back(task.id);
-    for (const std::string& id : onTool)
-        document.removeTask(id);
+    test::removeTasksOnLink(document, tool);
     Task position;
     position.id = "tool";
     position.name = "tool";

@@ -2,6 +2,7 @@
 // user does with the mouse and the panels, and what they would see.
 
 #include "dialogs.hpp"
+#include "documenthelpers.hpp"
 #include "testsupport.hpp"
 
 #include <marionette/editor/document.hpp>
@@ -193,12 +194,7 @@ void TestEditor::dropReordersPriorities()
     Document& document = w.document();
     const int tool = document.model().findLink("tool0");
     // the automatic setup's own tool task would hold the tool: these two alone decide here
-    std::vector<std::string> onTool;
-    for (const Task& task : document.stack().tasks)
-        if (task.link == tool)
-            onTool.push_back(task.id);
-    for (const std::string& id : onTool)
-        document.removeTask(id);
+    test::removeTasksOnLink(document, tool);
     // two tasks on the tool, wanting different places: the more important one wins
     Task near;
     near.id = "near";
