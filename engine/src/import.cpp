@@ -35,6 +35,12 @@ std::string_view toString(TrajectoryFormat format)
 
 namespace {
 
+// A string member, or "" when it is absent or not a string (nlohmann's value() would throw).
+std::string stringMember(const json& object, const char* key)
+{
+    return object.is_object() && object.contains(key) && object[key].is_string() ? object[key].get<std::string>() : std::string();
+}
+
 std::string lowercase(std::string text)
 {
     std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -178,12 +184,12 @@ Result<JointSamples> parseCsv(std::string_view text, const std::string& file, co
         auto meta = readJsonFile(sidecar);
         if (!meta)
             return meta.error();
-        if (meta->value("format", "") == "marionette-csv-sidecar") {
+        if (stringMember(*meta, "format") == "marionette-csv-sidecar") {
             samples.format = TrajectoryFormat::MarionetteCsv;
-            samples.rate = meta->value("rate_hz", 0.0);
-            samples.anchorLink = meta->value("anchor_link", "");
+            samples.rate = meta->contains("rate_hz") && (*meta)["rate_hz"].is_number() ? (*meta)["rate_hz"].get<double>() : 0.0;
+            samples.anchorLink = stringMember(*meta, "anchor_link");
             if (meta->contains("clip") && (*meta)["clip"].is_object())
-                samples.clipName = (*meta)["clip"].value("name", "");
+                samples.clipName = stringMember((*meta)["clip"], "name");
         }
     }
     if (auto error = finishSamples(samples, file))
@@ -201,7 +207,7 @@ Result<JointSamples> parseJson(std::string_view text, const std::string& file)
     } catch (const json::parse_error& error) {
         return Error{file, "byte " + std::to_string(error.byte), "not JSON: " + std::string(error.what())};
     }
-    if (!doc.is_object() || doc.value("format", "") != "marionette-trajectory")
+    if (!doc.is_object() || stringMember(doc, "format") != "marionette-trajectory")
         return Error{file, "/format", "not a Marionette trajectory (\"format\": \"marionette-trajectory\")"};
     JointSamples samples;
     samples.format = TrajectoryFormat::MarionetteJson;

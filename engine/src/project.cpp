@@ -973,7 +973,8 @@ Result<LoadedProject> readProject(const std::string& text, const std::string& pa
         if (doc["robot"].contains("joints") && doc["robot"]["joints"].is_array())
             for (const json& j : doc["robot"]["joints"])
                 if (j.is_object() && j.contains("name") && j["name"].is_string())
-                    saved.push_back({j["name"].get<std::string>(), j.value("parent", std::string()), j.value("child", std::string())});
+                    saved.push_back({j["name"].get<std::string>(), j.contains("parent") && j["parent"].is_string() ? j["parent"].get<std::string>() : std::string(),
+                                     j.contains("child") && j["child"].is_string() ? j["child"].get<std::string>() : std::string()});
         for (RobotJointRecord& record : saved) {
             const auto renamed = options.jointRenames.find(record.name);
             if (renamed != options.jointRenames.end()) {

@@ -932,6 +932,8 @@ Result<RobotRoles> rolesFromJson(const Model& model, const nlohmann::json& json,
     if (!json.is_object())
         return Error{file, jsonPath, "expected an object"};
     RobotRoles roles;
+    if (json.contains("kind") && !json["kind"].is_string())
+        return Error{file, path("kind"), "expected a robot kind (\"humanoid\", \"quadruped\", …)"};
     const std::string kind = json.value("kind", std::string("other"));
     if (!robotKindFromString(kind, roles.kind))
         return Error{file, path("kind"), "unknown robot kind '" + kind + "'"};
@@ -975,7 +977,9 @@ Result<RobotRoles> rolesFromJson(const Model& model, const nlohmann::json& json,
             if (c.contains("polygon") && c["polygon"].is_array())
                 for (std::size_t k = 0; k < c["polygon"].size(); ++k)
                     foot.contactInLink.push_back(readVector(c["polygon"][k], where + ".polygon[" + std::to_string(k) + "]"));
-            foot.flat = c.value("flat", true);
+            if (c.contains("flat") && !c["flat"].is_boolean() && !failure)
+                failure = Error{file, where + ".flat", "expected true or false"};
+            foot.flat = c.contains("flat") && c["flat"].is_boolean() ? c["flat"].get<bool>() : true;
             roles.feet.push_back(foot);
         }
     }

@@ -154,6 +154,8 @@ public:
                 return error(path + "." + key, "expected \"x\", \"y\" or \"z\", got '" + name + "'");
             return std::nullopt;
         };
+        if (value.contains("select") && !value["select"].is_string())
+            return error(path + ".select", "expected \"all\", \"axis\", \"line\", \"plane\" or \"none\"");
         const std::string select = value.value("select", std::string("all"));
         int index = 0;
         if (select == "all") {

@@ -146,6 +146,14 @@ inline std::vector<BadFile> badFiles()
         project("stack: project with 1001 more tasks", json, {"stack.tasks", "limit of 1000"});
     }
 
+    // a member of the wrong type (found by the fuzz runner: nlohmann's value() threw)
+    {
+        auto json = arm7Stack();
+        json["tasks"].push_back({{"id", "balance"}, {"kind", "center_of_mass"}, {"level", 1}, {"axes", {{"select", 0.0}}},
+                                 {"target", {{"position", {0.0, 0.0, 0.0}}}}});
+        stack("type: axis selection given as a number", compact(json), {"axes.select", "expected \"all\""});
+    }
+
     // numbers that wrap or overflow
     {
         auto json = arm7Stack();
