@@ -16,7 +16,9 @@ function(marionette_add_test name)
     MARIONETTE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   marionette_warnings(${name})
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 900)
+  # Qt Test aborts a test function after 5 minutes by default: the slow data-driven suites (the
+  # collision model of every shared robot) get the same 15 minutes as ctest gives the suite
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QTEST_FUNCTION_TIMEOUT=900000" TIMEOUT 900)
 endfunction()
 
 add_subdirectory(engine)
