@@ -3,7 +3,7 @@
 // tool's click and drag, undo that refreshes what the panels show, samples as templates and the
 // lock that tells a live second window from a crashed one.
 
-#include "dialogs.hpp"
+#include "editorwindow.hpp"
 #include "documenthelpers.hpp"
 #include "testsupport.hpp"
 
@@ -65,17 +65,7 @@ struct Window {
     explicit Window(const QString& path)
     {
         window.resize(1200, 800);
-        window.show();
-        if (!QTest::qWaitForWindowExposed(&window))
-            qWarning("the window was not exposed");
-        if (path.isEmpty())
-            return;
-        const QPointer<QTimer> answer = test::answerNextDialog({QStringLiteral("No"), QStringLiteral("OK")});
-        opened = window.openFile(path);
-        if (answer)
-            answer->deleteLater();
-        if (opened)
-            window.viewport()->waitForMeshes();
+        opened = test::showAndOpen(window, path);
     }
     Document& document() { return *window.document(); }
     Viewport& viewport() { return *window.viewport(); }

@@ -4,7 +4,7 @@
 // after Fix timing, a + that makes a clip, Save As's shortcut, panels that come back, a pin that
 // is drawn, a tree that stays put and a context menu in the view.
 
-#include "dialogs.hpp"
+#include "editorwindow.hpp"
 #include "testsupport.hpp"
 
 #include <marionette/editor/analysis.hpp>
@@ -71,17 +71,7 @@ struct Window {
     {
         if (size.isValid())
             window.resize(size);
-        window.show();
-        if (!QTest::qWaitForWindowExposed(&window))
-            qWarning("the window was not exposed");
-        if (!path.isEmpty()) {
-            const QPointer<QTimer> answer = test::answerNextDialog({QStringLiteral("No"), QStringLiteral("OK")});
-            opened = window.openFile(path);
-            if (answer)
-                answer->deleteLater();
-            if (opened)
-                window.viewport()->waitForMeshes();
-        }
+        opened = test::showAndOpen(window, path);
         settle();
     }
     Document& document() { return *window.document(); }
@@ -95,18 +85,6 @@ struct Window {
     }
     template <class T> T* child(const char* name) { return window.findChild<T*>(QString::fromLatin1(name)); }
 };
-
-QAction* findAction(const QList<QAction*>& actions, const QString& text)
-{
-    for (QAction* action : actions) {
-        if (action->text().remove(QLatin1Char('&')).startsWith(text))
-            return action;
-        if (action->menu())
-            if (QAction* inner = findAction(action->menu()->actions(), text))
-                return inner;
-    }
-    return nullptr;
-}
 
 // Every text the window shows or offers as a tooltip: labels, buttons, tree rows, the status bar.
 QStringList shownTexts(MainWindow& window)
@@ -417,7 +395,7 @@ void TestEditorFirstHour::saveAsHasCtrlShiftS()
 {
     Window w;
     QVERIFY(w.opened);
-    QAction* saveAs = findAction(w.window.menuBar()->actions(), QStringLiteral("Save As"));
+    QAction* saveAs = test::findAction(w.window.menuBar()->actions(), QStringLiteral("Save As"));
     QVERIFY(saveAs);
     QCOMPARE(saveAs->shortcut(), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
     // the keys bring up the save dialog
@@ -445,7 +423,7 @@ void TestEditorFirstHour::closedPanelComesBackFromTheViewMenu()
     QVERIFY(tasks->isVisible());
     tasks->close();
     QVERIFY(!tasks->isVisible());
-    QAction* show = findAction(w.child<QMenu>("panelsMenu")->actions(), QStringLiteral("Task stack"));
+    QAction* show = test::findAction(w.child<QMenu>("panelsMenu")->actions(), QStringLiteral("Task stack"));
     QVERIFY(show);
     QVERIFY(!show->isChecked());
     show->trigger();
@@ -529,11 +507,11 @@ void TestEditorFirstHour::viewportRightClickOffersTheLinkMenu()
     QVERIFY2(link.contains(QStringLiteral("hand")) || link.contains(QStringLiteral("arm")), qPrintable(link));
     for (const QString& text : {QStringLiteral("Pin "), QStringLiteral("Unpin "), QStringLiteral("Frame "), QStringLiteral("Select Parent"),
                                 QStringLiteral("Add Task on "), QStringLiteral("Key the Unkeyed Change"), QStringLiteral("Discard the Unkeyed Change")})
-        QVERIFY2(findAction(menu->actions(), text), qPrintable(text + QStringLiteral(" is missing")));
-    QVERIFY(!findAction(menu->actions(), QStringLiteral("Unpin "))->isEnabled());
-    QVERIFY(!findAction(menu->actions(), QStringLiteral("Discard the Unkeyed Change"))->isEnabled());
+        QVERIFY2(test::findAction(menu->actions(), text), qPrintable(text + QStringLiteral(" is missing")));
+    QVERIFY(!test::findAction(menu->actions(), QStringLiteral("Unpin "))->isEnabled());
+    QVERIFY(!test::findAction(menu->actions(), QStringLiteral("Discard the Unkeyed Change"))->isEnabled());
     const int undo = document.undoStack()->count();
-    findAction(menu->actions(), QStringLiteral("Pin ") + link)->trigger();
+    test::findAction(menu->actions(), QStringLiteral("Pin ") + link)->trigger();
     menu->close();
     QVERIFY(!document.pinOf(document.selectedLink()).empty());
     QCOMPARE(document.undoStack()->count(), undo + 1);
@@ -543,7 +521,7 @@ void TestEditorFirstHour::viewportRightClickOffersTheLinkMenu()
     // Select Parent walks up the chain
     QMenu* again = w.window.viewportMenu(hand);
     const int parent = document.model().links[hand].parentLink;
-    findAction(again->actions(), QStringLiteral("Select Parent"))->trigger();
+    test::findAction(again->actions(), QStringLiteral("Select Parent"))->trigger();
     QCOMPARE(document.selectedLink(), parent);
     delete again;
 
@@ -553,7 +531,7 @@ void TestEditorFirstHour::viewportRightClickOffersTheLinkMenu()
     document.moveTarget("r_hand", rHand->targetPosition + Eigen::Vector3d(0.0, 0.0, 0.02));
     QVERIFY(document.hasUnkeyedChange());
     QMenu* unkeyed = w.window.viewportMenu(-1);
-    QAction* discard = findAction(unkeyed->actions(), QStringLiteral("Discard the Unkeyed Change"));
+    QAction* discard = test::findAction(unkeyed->actions(), QStringLiteral("Discard the Unkeyed Change"));
     QVERIFY(discard->isEnabled());
     discard->trigger();
     QVERIFY(!document.hasUnkeyedChange());

@@ -3,7 +3,7 @@
 // dialog against `marionette-cli bake`, feasibility on the timeline, autosave and recovery.
 
 #include "clirunner.hpp"
-#include "dialogs.hpp"
+#include "editorwindow.hpp"
 #include "testsupport.hpp"
 
 #include <marionette/editor/analysis.hpp>
@@ -60,17 +60,7 @@ struct Window {
     explicit Window(const QString& path = MainWindow::sampleProject())
     {
         window.resize(1280, 860);
-        window.show();
-        if (!QTest::qWaitForWindowExposed(&window))
-            qWarning("the window was not exposed");
-        if (!path.isEmpty()) {
-            const QPointer<QTimer> answer = test::answerNextDialog({QStringLiteral("No"), QStringLiteral("OK")});
-            opened = window.openFile(path);
-            if (answer)
-                answer->deleteLater();
-            if (opened)
-                window.viewport()->waitForMeshes();
-        }
+        opened = test::showAndOpen(window, path);
     }
     bool opened = false;
     Document& document() { return *window.document(); }
@@ -87,18 +77,6 @@ Eigen::Vector3d targetInWorld(Document& document, const std::string& taskId)
 {
     const Task* task = document.stack().find(taskId);
     return document.linkInWorld(task->base) * task->targetPosition;
-}
-
-QAction* findAction(QMenu* menu, const QString& text)
-{
-    for (QAction* action : menu->actions()) {
-        if (action->text().remove(QLatin1Char('&')).startsWith(text))
-            return action;
-        if (action->menu())
-            if (QAction* inner = findAction(action->menu(), text))
-                return inner;
-    }
-    return nullptr;
 }
 
 // A new clip of `duration` s whose first key holds the current pose.
@@ -168,8 +146,8 @@ void TestTimeline::taskSpaceSegmentInterpolatesTargets()
     // the first segment in task space and linear, chosen from the timeline's context menu
     const std::string first = document.currentClip()->keyframes.front().id;
     std::unique_ptr<QMenu> menu(w.timeline().contextMenuAt(w.timeline().keyPosition(first).toPoint()));
-    QAction* task = findAction(menu.get(), QStringLiteral("Task Space"));
-    QAction* linear = findAction(menu.get(), QStringLiteral("Linear"));
+    QAction* task = test::findAction(menu->actions(), QStringLiteral("Task Space"));
+    QAction* linear = test::findAction(menu->actions(), QStringLiteral("Linear"));
     QVERIFY(task && linear);
     task->trigger();
     linear->trigger();
