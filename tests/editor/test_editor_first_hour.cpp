@@ -2,7 +2,8 @@
 // window's default size: what they must be able to see and reach without a stumble — the
 // timeline's controls, full task names, statuses in words, no false alarms, the clip's timing
 // after Fix timing, a + that makes a clip, Save As's shortcut, panels that come back, a pin that
-// is drawn, a tree that stays put and a context menu in the view.
+// is drawn, a tree that stays put, a context menu in the view, and a joint value typed in the
+// joint panel that the next drag does not undo.
 
 #include "editorwindow.hpp"
 #include "testsupport.hpp"
@@ -57,6 +58,9 @@ private slots:
     void pinIsADrawnIcon();
     void selectingALinkKeepsTheTreeInPlace();
     void viewportRightClickOffersTheLinkMenu();
+    void typedJointValueSurvivesTheNextDrag();
+    void typedJointValueCanLockTheJoint();
+    void typedJointValueOnAKeyStaysOnThatKey();
 };
 
 namespace {
@@ -123,6 +127,29 @@ QTreeWidgetItem* taskRow(TaskTree& tree, const std::string& id)
         qWarning("no row for task %s", id.c_str());
     return item;
 }
+
+// Types `degrees` into a joint's value box in the joint panel, as a user does (Enter commits it).
+void typeJointValue(JointPanel& panel, int dof, double degrees)
+{
+    auto* box = static_cast<QDoubleSpinBox*>(panel.table()->cellWidget(dof, JointPanel::Value));
+    box->setFocus();
+    box->selectAll();
+    QTest::keyClicks(box, QString::number(degrees, 'f', 1));
+    QTest::keyClick(box, Qt::Key_Return);
+}
+
+// One drag of a link's origin by `offset` (base frame, m), pressed, moved in ten steps, released.
+void dragLink(Document& document, const char* link, const Eigen::Vector3d& offset)
+{
+    const std::string task = document.beginDrag(document.model().findLink(link), Eigen::Vector3d::Zero());
+    QVERIFY(!task.empty());
+    const Eigen::Vector3d start = document.stack().find(task)->targetPosition;
+    for (int step = 1; step <= 10; ++step)
+        document.dragTo(start + offset * (step / 10.0));
+    document.commitDrag();
+}
+
+double degrees(double radians) { return radians * 180.0 / M_PI; }
 
 // Waits for the timeline's feasibility check of the current clip.
 bool checked(MainWindow& window)
@@ -536,6 +563,102 @@ void TestEditorFirstHour::viewportRightClickOffersTheLinkMenu()
     discard->trigger();
     QVERIFY(!document.hasUnkeyedChange());
     delete unkeyed;
+}
+
+void TestEditorFirstHour::typedJointValueSurvivesTheNextDrag()
+{
+    // a humanoid fresh from its URDF: the automatic setup's rest pose holds every joint
+    Window w(QString::fromStdString(test::robotPath("kid/kid.urdf")));
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    JointPanel& panel = *w.window.jointPanel();
+    QCOMPARE(document.editScope(), EditScope::RestPose);
+    const int yaw = document.model().findDof("head_yaw");
+    typeJointValue(panel, yaw, 30.0);
+    QVERIFY2(std::abs(degrees(document.configuration()[yaw]) - 30.0) < 0.05, qPrintable(QString::number(degrees(document.configuration()[yaw]))));
+    // the value became the rest target, visibly, and is authored (saved with the project)
+    QVERIFY(std::abs(degrees(document.restTarget(yaw)) - 30.0) < 0.05);
+    QCOMPARE(panel.table()->item(yaw, JointPanel::Rest)->text(), QStringLiteral("30.0 °"));
+    const Task* posture = nullptr;
+    for (const Task& task : document.authoredStack().tasks)
+        if (task.kind == TaskKind::Posture)
+            posture = &task;
+    QVERIFY(posture);
+    QVERIFY(std::abs(degrees(posture->restPose[yaw]) - 30.0) < 0.05);
+    QVERIFY2(document.undoStack()->undoText().contains(QStringLiteral("rest target")), qPrintable(document.undoStack()->undoText()));
+    // the next drag of a hand leaves the head where the user put it
+    dragLink(document, "r_hand", Eigen::Vector3d(0.04, -0.03, 0.05));
+    QVERIFY2(std::abs(degrees(document.configuration()[yaw]) - 30.0) < 0.1, qPrintable(QString::number(degrees(document.configuration()[yaw]))));
+    Window::settle();
+    QCOMPARE(panel.table()->item(yaw, JointPanel::Rest)->text(), QStringLiteral("30.0 °"));
+    // undo of the drag, then of the value: the rest target is back to the setup's
+    document.undoStack()->undo();
+    document.undoStack()->undo();
+    QVERIFY(std::abs(document.restTarget(yaw)) < 1e-9);
+}
+
+void TestEditorFirstHour::typedJointValueCanLockTheJoint()
+{
+    Window w(QString::fromStdString(test::robotPath("kid/kid.urdf")));
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    JointPanel& panel = *w.window.jointPanel();
+    panel.valueMode()->setCurrentIndex(panel.valueMode()->findData(int(JointValueMode::Lock)));
+    QCOMPARE(document.jointValueMode(), JointValueMode::Lock);
+    const int elbow = document.model().findDof("r_elbow");
+    const double restBefore = document.restTarget(elbow);
+    typeJointValue(panel, elbow, -60.0);
+    Window::settle();
+    QVERIFY(document.solverOptions().locked.size() > std::size_t(elbow) && document.solverOptions().locked[elbow]);
+    QVERIFY(static_cast<QCheckBox*>(panel.table()->cellWidget(elbow, JointPanel::Lock))->isChecked());
+    QCOMPARE(document.restTarget(elbow), restBefore); // a lock, not a rest target
+    // a drag of that hand moves the shoulder, never the locked elbow
+    const double value = document.configuration()[elbow];
+    QVERIFY(std::abs(degrees(value) + 60.0) < 0.05);
+    dragLink(document, "r_hand", Eigen::Vector3d(0.03, 0.0, 0.04));
+    QCOMPARE(document.configuration()[elbow], value);
+    document.undoStack()->undo(); // the drag
+    document.undoStack()->undo(); // the value and its lock
+    QVERIFY(document.solverOptions().locked.size() <= std::size_t(elbow) || !document.solverOptions().locked[elbow]);
+}
+
+void TestEditorFirstHour::typedJointValueOnAKeyStaysOnThatKey()
+{
+    Window w(QString::fromStdString(test::robotPath("kid/kid.urdf")));
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    JointPanel& panel = *w.window.jointPanel();
+    QVERIFY(!document.addClip("nod").empty());
+    document.setCurrentTime(1.0);
+    const std::string key = document.addKey(1.0);
+    document.selectKeys({key});
+    QCOMPARE(document.editScope(), EditScope::Key);
+    const int pitch = document.model().findDof("head_pitch");
+    const double authoredRest = document.restTarget(pitch);
+    QVERIFY(std::isfinite(authoredRest));
+    typeJointValue(panel, pitch, 20.0);
+    // the key holds the new rest target; the rest pose of the project (what other keys and
+    // clips fall back on) is what it was
+    const Keyframe* keyed = document.currentClip()->findKeyframe(key);
+    QVERIFY(keyed);
+    bool found = false;
+    for (const auto& [id, target] : keyed->targets)
+        if (target.restPose.size() == document.model().dofCount()) {
+            QVERIFY(std::abs(degrees(target.restPose[pitch]) - 20.0) < 0.05);
+            found = true;
+        }
+    QVERIFY(found);
+    for (const Task& task : document.authoredStack().tasks)
+        if (task.kind == TaskKind::Posture)
+            QCOMPARE(task.restPose[pitch], authoredRest);
+    // back at the clip's start the head is at the rest pose's pitch, and at 1 s at the key's
+    document.setCurrentTime(0.0);
+    document.finishEvaluation();
+    QVERIFY(std::abs(document.restTarget(pitch) - authoredRest) < 1e-9);
+    document.setCurrentTime(1.0);
+    document.finishEvaluation();
+    QVERIFY(std::abs(degrees(document.restTarget(pitch)) - 20.0) < 0.05);
+    QVERIFY(std::abs(degrees(document.configuration()[pitch]) - 20.0) < 0.5);
 }
 
 QTEST_MAIN(TestEditorFirstHour)

@@ -408,13 +408,30 @@ void Document::setJointValue(int dof, double value, bool resolve, int dragId)
     if (dof < 0 || dof >= m_model->dofCount() || !std::isfinite(value))
         return;
     DocumentState next = state();
-    next.q[dof] = std::clamp(value, lowerLimits()[dof], upperLimits()[dof]);
-    const QString text = tr("Set %1").arg(QString::fromStdString(m_model->joints[m_model->dofJoints[dof]].name));
+    const int n = m_model->dofCount();
+    value = std::clamp(value, lowerLimits()[dof], upperLimits()[dof]);
+    next.q[dof] = value;
+    const QString name = QString::fromStdString(m_model->joints[m_model->dofJoints[dof]].name);
+    // the value is the user's: the rest-pose tasks hold it from now on, or a lock does
+    bool asRestTarget = false;
+    if (m_jointValueMode == JointValueMode::RestTarget)
+        for (Task& task : next.shown.tasks)
+            if (task.kind == TaskKind::Posture && task.enabled && task.restPose.size() == n) {
+                task.restPose[dof] = value;
+                asRestTarget = true;
+            }
+    const bool lock = !asRestTarget;
+    const bool newlyLocked = lock && !(dof < int(next.stack.options.locked.size()) && next.stack.options.locked[dof]);
+    if (lock) {
+        next.stack.options.locked.resize(n, false);
+        next.stack.options.locked[dof] = true;
+    }
+    const QString text = asRestTarget ? tr("Set %1 (rest target)").arg(name) : tr("Set %1 (locked)").arg(name);
     next.lastSolve.reset();
     if (resolve) {
         // hold the joint where the user put it while the rest of the body restores the tasks
         SolverOptions options = next.stack.options;
-        options.locked.resize(m_model->dofCount(), false);
+        options.locked.resize(n, false);
         options.locked[dof] = true;
         options.timeBudgetMs = std::min(options.timeBudgetMs, frameBudgetMs);
         auto result = m_solver.solve(next.shown, next.q, options);
@@ -425,6 +442,20 @@ void Document::setJointValue(int dof, double value, bool resolve, int dragId)
     }
     placeEdit(next);
     pushState(text, std::move(next), JointValueKind, dragId);
+    if (newlyLocked)
+        emit message(m_jointValueMode == JointValueMode::Lock
+                         ? tr("%1 is locked at the value you set; unlock it in the joint panel to let the solver move it").arg(name)
+                         : tr("%1 is locked at the value you set: the stack has no rest-pose task to hold it as a rest target").arg(name));
+}
+
+double Document::restTarget(int dof) const
+{
+    if (dof < 0 || dof >= m_model->dofCount())
+        return std::numeric_limits<double>::quiet_NaN();
+    for (const Task& task : m_shown.tasks)
+        if (task.kind == TaskKind::Posture && task.enabled && task.restPose.size() == m_model->dofCount())
+            return task.restPose[dof];
+    return std::numeric_limits<double>::quiet_NaN();
 }
 
 void Document::setSoftLimits(int dof, double lower, double upper)

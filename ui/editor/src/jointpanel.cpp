@@ -7,6 +7,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QDropEvent>
+#include <QFont>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -30,16 +31,31 @@ namespace marionette::editor {
 
 // ---- joint panel -----------------------------------------------------------------------------
 
-JointPanel::JointPanel(QWidget* parent) : QWidget(parent), m_table(new QTableWidget(this)), m_keepTasks(new QCheckBox(tr("Keep tasks (re-solve)"), this))
+JointPanel::JointPanel(QWidget* parent)
+    : QWidget(parent), m_table(new QTableWidget(this)), m_keepTasks(new QCheckBox(tr("Keep tasks (re-solve)"), this)),
+      m_valueMode(new QComboBox(this))
 {
     m_keepTasks->setChecked(true);
     m_keepTasks->setToolTip(tr("When on, changing a joint re-solves the stack so that pinned tasks hold"));
+    m_valueMode->addItem(tr("A value set here becomes the joint's rest target"), int(JointValueMode::RestTarget));
+    m_valueMode->addItem(tr("A value set here locks the joint"), int(JointValueMode::Lock));
+    m_valueMode->setToolTip(tr("A rest target is held by the rest pose wherever the tasks above leave the joint free, so the "
+                               "next drag does not pull it back; a locked joint does not move at all until you unlock it"));
+    connect(m_valueMode, &QComboBox::currentIndexChanged, this, [this] {
+        if (m_document)
+            m_document->setJointValueMode(JointValueMode(m_valueMode->currentData().toInt()));
+    });
+    auto* options = new QHBoxLayout;
+    options->addWidget(m_keepTasks);
+    options->addWidget(m_valueMode, 1);
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(2, 2, 2, 2);
-    layout->addWidget(m_keepTasks);
+    layout->addLayout(options);
     layout->addWidget(m_table);
     m_table->setColumnCount(ColumnCount);
-    m_table->setHorizontalHeaderLabels({tr("Joint"), tr("Value"), QString(), tr("Soft min"), tr("Soft max"), tr("URDF limits"), tr("Lock"), tr("Weight")});
+    m_table->setHorizontalHeaderLabels(
+        {tr("Joint"), tr("Value"), QString(), tr("Rest"), tr("Soft min"), tr("Soft max"), tr("URDF limits"), tr("Lock"), tr("Weight")});
+    m_table->horizontalHeaderItem(Rest)->setToolTip(tr("The rest target: where the rest pose holds the joint when the tasks above leave it free"));
     m_table->verticalHeader()->hide();
     m_table->horizontalHeader()->setSectionResizeMode(Slider, QHeaderView::Stretch);
 }
@@ -57,7 +73,9 @@ void JointPanel::setDocument(Document* document)
     m_document = document;
     rebuild();
     if (m_document) {
+        m_document->setJointValueMode(JointValueMode(m_valueMode->currentData().toInt()));
         connect(m_document, &Document::configurationChanged, this, &JointPanel::refreshValues);
+        connect(m_document, &Document::stackChanged, this, &JointPanel::refreshValues);
         connect(m_document, &Document::limitsChanged, this, &JointPanel::refreshLimits);
     }
 }
@@ -107,6 +125,11 @@ void JointPanel::rebuild()
             m_document->setJointValue(d, lo + (hi - lo) * position / 1000.0, m_keepTasks->isChecked(), m_sliderDrag ? 50000 + m_sliderDrag : 0);
         });
         m_table->setCellWidget(d, Slider, slider);
+
+        auto* rest = new QTableWidgetItem;
+        rest->setFlags(Qt::ItemIsEnabled);
+        rest->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+        m_table->setItem(d, Rest, rest);
 
         for (const int column : {int(SoftLower), int(SoftUpper)}) {
             auto* bound = new QDoubleSpinBox;
@@ -167,6 +190,20 @@ void JointPanel::refreshValues()
         auto* slider = static_cast<QSlider*>(m_table->cellWidget(d, Slider));
         if (!slider->isSliderDown())
             slider->setValue(hi > lo ? int(std::lround(1000.0 * (q[d] - lo) / (hi - lo))) : 0);
+        // the rest target, and whether the joint sits on it (a joint the tasks above moved away
+        // from its rest target is shown in italics)
+        const double rest = m_document->restTarget(d);
+        QTableWidgetItem* item = m_table->item(d, Rest);
+        const int decimals = static_cast<QDoubleSpinBox*>(m_table->cellWidget(d, Value))->decimals();
+        const QString unit = m_document->model().joints[m_document->model().dofJoints[d]].type == JointType::Prismatic ? tr(" mm") : tr(" °");
+        item->setText(std::isfinite(rest) ? QString::number(rest * displayFactor(d), 'f', decimals) + unit : tr("none"));
+        const bool away = std::isfinite(rest) && std::abs(rest - q[d]) * displayFactor(d) >= std::pow(10.0, -decimals);
+        QFont font = item->font();
+        font.setItalic(away);
+        item->setFont(font);
+        item->setToolTip(!std::isfinite(rest) ? tr("The stack has no rest-pose task: a value set here locks the joint")
+                         : away            ? tr("The rest target; the tasks above hold the joint away from it now")
+                                           : tr("The rest target; the joint is on it"));
     }
     m_updating = false;
 }

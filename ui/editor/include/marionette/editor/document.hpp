@@ -56,6 +56,12 @@ enum class EditScope { RestPose, Key, Unkeyed };
 
 enum class PinMode { Position, Orientation, Pose };
 
+// What a joint value set in the joint panel (typed or slid) becomes, so that the next drag does
+// not pull it back: the rest target of that joint in the rest-pose (posture) tasks, which the
+// lowest level then holds wherever the tasks above leave it free; or a lock, which holds the
+// joint exactly. Without a rest-pose task in the stack a value can only be locked.
+enum class JointValueMode { RestTarget, Lock };
+
 class Document : public QObject {
     Q_OBJECT
 
@@ -165,9 +171,15 @@ public:
     // options object.
     static SetupOptions setupOptions();
 
-    // Sets one joint value (forward kinematics); with `resolve` the stack is solved again so
-    // that pinned tasks hold, with the joint kept as set where the stack allows.
+    // Sets one joint value (rad or m) as the user's: it becomes the joint's rest target or its
+    // locked value (jointValueMode()), where editScope() says, in one undo entry. With `resolve`
+    // the stack is solved again so that pinned tasks hold, with the joint kept as set.
     void setJointValue(int dof, double value, bool resolve = false, int dragId = 0);
+    JointValueMode jointValueMode() const { return m_jointValueMode; }
+    void setJointValueMode(JointValueMode mode) { m_jointValueMode = mode; }
+    // The rest target of a degree of freedom in force now (rad or m): the first enabled
+    // rest-pose task's; NaN when the stack has none.
+    double restTarget(int dof) const;
     // Soft limits inside the URDF's (rad or m); clamps the configuration into them.
     void setSoftLimits(int dof, double lower, double upper);
     void setJointLocked(int dof, bool locked);
@@ -306,6 +318,7 @@ private:
     std::string m_currentClip; // id
     double m_time = 0.0;
     bool m_autoKey = false;
+    JointValueMode m_jointValueMode = JointValueMode::RestTarget;
     std::vector<std::string> m_selectedKeys;
     int m_revision = 0;
 };

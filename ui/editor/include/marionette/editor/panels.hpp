@@ -78,8 +78,11 @@ public:
     void setDocument(Document* document);
     QTableWidget* table() const { return m_table; }
     QCheckBox* keepTasks() const { return m_keepTasks; }
+    // What a value set here becomes: the joint's rest target, or a locked value.
+    QComboBox* valueMode() const { return m_valueMode; }
 
-    enum Column { Name, Value, Slider, SoftLower, SoftUpper, Range, Lock, Weight, ColumnCount };
+    // Rest: the rest target the rest-pose task holds the joint at (what a set value becomes).
+    enum Column { Name, Value, Slider, Rest, SoftLower, SoftUpper, Range, Lock, Weight, ColumnCount };
     // Display unit factor of a degree of freedom: degrees per radian, millimetres per metre.
     double displayFactor(int dof) const;
 
@@ -91,6 +94,7 @@ private:
     Document* m_document = nullptr;
     QTableWidget* m_table = nullptr;
     QCheckBox* m_keepTasks = nullptr;
+    QComboBox* m_valueMode = nullptr;
     bool m_updating = false;
     int m_sliderDrag = 0;
 };
