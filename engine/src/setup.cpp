@@ -355,6 +355,42 @@ std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> points)
     return hull;
 }
 
+// A convex counter-clockwise polygon with each edge moved inward by `margin` (m); empty when
+// nothing is left.
+std::vector<Eigen::Vector2d> insetPolygon(const std::vector<Eigen::Vector2d>& polygon, double margin)
+{
+    const std::size_t n = polygon.size();
+    std::vector<Eigen::Vector2d> inset;
+    if (n < 3)
+        return inset;
+    // each edge as a line n·x = c with n its inward normal, moved inward by the margin
+    std::vector<Eigen::Vector2d> normals(n);
+    std::vector<double> offsets(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector2d edge = polygon[(i + 1) % n] - polygon[i];
+        if (edge.norm() < 1e-12)
+            return {};
+        normals[i] = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
+        offsets[i] = normals[i].dot(polygon[i]) + margin;
+    }
+    // the corners: where consecutive moved edges meet
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t j = (i + 1) % n;
+        Eigen::Matrix2d lines;
+        lines.row(0) = normals[i].transpose();
+        lines.row(1) = normals[j].transpose();
+        if (std::abs(lines.determinant()) < 1e-12)
+            continue; // collinear edges: the corner between them is not one
+        inset.push_back(lines.inverse() * Eigen::Vector2d(offsets[i], offsets[j]));
+    }
+    // a margin wider than the polygon turns corners inside out: then nothing is left
+    for (std::size_t i = 0; i < inset.size(); ++i)
+        for (std::size_t k = 0; k < n; ++k)
+            if (normals[k].dot(inset[i]) < offsets[k] - 1e-9)
+                return {};
+    return inset;
+}
+
 // Area centroid of a convex polygon; the mean of its points when it has no area.
 Eigen::Vector2d centroid(const std::vector<Eigen::Vector2d>& polygon)
 {
@@ -767,6 +803,15 @@ RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::
             const Eigen::Vector3d comWorld = rootInWorld * centerOfMass(model, data, 0);
             const Eigen::Vector2d middle = centroid(setup.supportPolygon);
             com.targetPosition = worldInBase * Eigen::Vector3d(middle.x(), middle.y(), comWorld.z());
+            // balance is an inequality: anywhere over the support polygon, kept clear of its edge
+            // (twice the feasibility check's default margin), so that a drag moves the nearer
+            // joints and the balance asks for the rest of the body only near the edge
+            constexpr double balanceMargin = 0.02; // m
+            com.region = insetPolygon(setup.supportPolygon, balanceMargin);
+            for (Eigen::Vector2d& corner : com.region)
+                corner -= middle;
+            if (!validRegion(com))
+                com.region.clear(); // a support too small for the margin: over the centroid exactly
             stack.tasks.push_back(com);
         } else {
             setup.warnings.push_back(Warning{model.sourcePath, "", "the robot has no mass: no centre-of-mass task"});

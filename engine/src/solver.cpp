@@ -67,6 +67,9 @@ namespace {
 
 constexpr double kBaseDamping = 1e-10;      // λ₀ of the level pseudoinverses (units of σ²)
 constexpr double kNullspaceDamping = 1e-10; // ε of the nullspace projectors (eq. 5.10)
+// m: a centre of mass deeper than this inside its task's region leaves the levels below free;
+// nearer the edge the task holds it where it is, so that it does not chatter across the edge
+constexpr double kRegionBand = 0.002;
 constexpr double kPrioritySlack = 1e-10;    // growth a lower level may cause in a level above
 constexpr int kHalvings = 10;               // step-size control: α down to 2⁻¹⁰
 constexpr int kRestorationSweeps = 2;
@@ -149,6 +152,8 @@ std::optional<Error> validate(const Model& model, const Task& task)
             return taskError(task, "target position is not finite");
         if (model.totalMass <= 0.0)
             return taskError(task, "the robot has no mass");
+        if (!validRegion(task))
+            return taskError(task, "region is not a convex counter-clockwise polygon around the target, on two controlled axes");
         break;
     case TaskKind::JointValue:
         if (task.dof < 0 || task.dof >= n)
@@ -193,6 +198,9 @@ struct Solver::Workspace {
         int dim = 0;
         double sqrtWeight = 1.0;
         double residual = 0.0;
+        // a centre of mass well inside its region: the task asks nothing and its rows are zero,
+        // so it does not hold the levels below (an inequality, active near and beyond its edge)
+        bool free = false;
     };
     struct Group {
         int key = 0;
@@ -317,7 +325,9 @@ void Solver::Workspace::evaluate(const Model& model, const Eigen::VectorXd& conf
         if (item.group > lastGroup)
             break;
         auto segment = e.segment(item.row, item.dim);
-        taskError(model, kin, *item.task, segment);
+        double depth = 0.0;
+        taskError(model, kin, *item.task, segment, &depth);
+        item.free = !item.task->region.empty() && depth > kRegionBand;
         item.residual = segment.norm();
         segment *= item.sqrtWeight;
     }
@@ -334,6 +344,10 @@ void Solver::Workspace::jacobians(const Model& model, int lastGroup)
         if (item.group <= jacobiansValid)
             continue; // already computed at this configuration
         auto block = jraw.middleRows(item.row, item.dim);
+        if (item.free) {
+            block.setZero();
+            continue;
+        }
         taskJacobian(model, kin, *item.task, block);
         block *= item.sqrtWeight;
     }

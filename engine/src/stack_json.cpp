@@ -251,6 +251,29 @@ std::optional<Error> Reader::task(const json& value, const std::string& path, Ta
     if (value.contains("angular_axes"))
         if (auto e = selection(value["angular_axes"], path + ".angular_axes", out.angularAxes))
             return e;
+    if (value.contains("region_m")) {
+        // offsets from the target along the two controlled axes (m): a convex polygon
+        const json& region = value["region_m"];
+        const std::string regionPath = path + ".region_m";
+        if (out.kind != TaskKind::CenterOfMass)
+            return error(regionPath, "only a center_of_mass task has a region");
+        if (!region.is_array())
+            return error(regionPath, "expected an array of [x, y] corners in metres");
+        out.region.clear();
+        for (std::size_t i = 0; i < region.size(); ++i) {
+            const std::string cornerPath = regionPath + "[" + std::to_string(i) + "]";
+            if (!region[i].is_array() || region[i].size() != 2)
+                return error(cornerPath, "expected [x, y] in metres");
+            Eigen::Vector2d corner;
+            for (int c = 0; c < 2; ++c)
+                if (auto e = number(region[i][c], cornerPath + "[" + std::to_string(c) + "]", corner[c]))
+                    return e;
+            out.region.push_back(corner);
+        }
+        if (!validRegion(out))
+            return error(regionPath, "expected at least 3 corners of a convex counter-clockwise polygon around the target, "
+                                     "on a task with two controlled axes");
+    }
 
     const json target = value.contains("target") ? value["target"] : json::object();
     const std::string targetPath = path + ".target";
@@ -484,6 +507,12 @@ nlohmann::json stackToJson(const Model& model, const StackDocument& document)
         case TaskKind::CenterOfMass:
             out["axes"] = selectionToJson(task.linearAxes);
             target["position"] = vector3(task.targetPosition);
+            if (!task.region.empty()) {
+                json region = json::array();
+                for (const Eigen::Vector2d& corner : task.region)
+                    region.push_back({corner.x(), corner.y()});
+                out["region_m"] = region;
+            }
             break;
         case TaskKind::JointValue:
             out["joint"] = dofName(task.dof);

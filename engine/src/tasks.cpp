@@ -1,6 +1,8 @@
 #include "marionette/tasks.hpp"
 
+#include <algorithm>
 #include <cassert>
+#include <limits>
 #include <cmath>
 
 namespace marionette {
@@ -139,9 +141,60 @@ Eigen::Matrix<double, 6, Eigen::Dynamic>& scratch(int columns)
 
 } // namespace
 
-void taskError(const Model& model, const KinematicsData& data, const Task& task, Eigen::Ref<Eigen::VectorXd> error)
+namespace {
+
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// the point of a convex counter-clockwise polygon nearest to `u`, and how deep inside `u` is
+// (0 outside or on the edge)
+Eigen::Vector2d nearestInPolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& u, double& depth)
+{
+    bool inside = true;
+    double nearest = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d best = u;
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+        const Eigen::Vector2d& a = polygon[i];
+        const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+        const Eigen::Vector2d edge = b - a;
+        if (cross(edge, u - a) < 0.0)
+            inside = false;
+        const double t = std::clamp((u - a).dot(edge) / std::max(edge.squaredNorm(), 1e-300), 0.0, 1.0);
+        const Eigen::Vector2d onEdge = a + t * edge;
+        const double distance = (u - onEdge).norm();
+        if (distance < nearest) {
+            nearest = distance;
+            best = onEdge;
+        }
+    }
+    depth = inside ? nearest : 0.0;
+    return inside ? u : best;
+}
+
+} // namespace
+
+bool validRegion(const Task& task)
+{
+    if (task.region.empty())
+        return true;
+    if (task.kind != TaskKind::CenterOfMass || task.linearAxes.count() != 2 || task.region.size() < 3)
+        return false;
+    const std::size_t n = task.region.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector2d& a = task.region[i];
+        const Eigen::Vector2d& b = task.region[(i + 1) % n];
+        const Eigen::Vector2d& c = task.region[(i + 2) % n];
+        // convex, counter-clockwise, and the target inside
+        if (!a.allFinite() || cross(b - a, c - b) < 0.0 || cross(b - a, -a) < 0.0 || (b - a).norm() < 1e-9)
+            return false;
+    }
+    return true;
+}
+
+void taskError(const Model& model, const KinematicsData& data, const Task& task, Eigen::Ref<Eigen::VectorXd> error, double* regionDepth)
 {
     assert(error.size() == task.dimension(model));
+    if (regionDepth)
+        *regionDepth = std::numeric_limits<double>::infinity();
     switch (task.kind) {
     case TaskKind::Position: {
         const Eigen::Vector3d current = inBase(data, task.base, task.link) * task.pointInLink;
@@ -168,6 +221,15 @@ void taskError(const Model& model, const KinematicsData& data, const Task& task,
     }
     case TaskKind::CenterOfMass:
         selectVector(task.linearAxes, task.targetPosition - centerOfMass(model, data, task.base), error, 0);
+        if (!task.region.empty() && error.size() == 2) {
+            // the offset from the target, and the way back into the region
+            const Eigen::Vector2d offset = -error.head<2>();
+            double depth = 0.0;
+            const Eigen::Vector2d allowed = nearestInPolygon(task.region, offset, depth);
+            error.head<2>() = allowed - offset;
+            if (regionDepth)
+                *regionDepth = depth;
+        }
         break;
     case TaskKind::JointValue:
         error[0] = task.targetValue - data.jointValues[model.dofJoints[task.dof]];

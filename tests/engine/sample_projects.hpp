@@ -108,6 +108,14 @@ inline void addFeet(Project& project)
     project.collision.pairs = {{"l_hip", "l_upper_leg", false}, {"r_hip", "r_upper_leg", false}};
 }
 
+// Where the centre of mass of the kid standing on both feet may be: the support polygon of the two
+// foot boxes (soles 0.1 m apart) inset by 2 cm, as offsets from the point between the ankles (m,
+// l_sole x/y), as the robot setup makes it.
+inline std::vector<Eigen::Vector2d> bothFeetRegion()
+{
+    return {{-0.06, -0.075}, {0.06, -0.075}, {0.06, 0.075}, {-0.06, 0.075}};
+}
+
 inline std::vector<std::string> allTasks(const TaskStack& stack, std::initializer_list<const char*> except = {})
 {
     std::vector<std::string> ids;
@@ -179,6 +187,7 @@ inline Sample kidWave(const std::string& robotsDir, const std::string& projectPa
     Task& com = *stack.find("com");
     com.targetPosition.x() = 0.0;   // over the ankles
     com.targetPosition.y() = -0.05; // between the feet
+    com.region = bothFeetRegion();
 
     // the hand's targets come from arm poses, so that each is reachable
     auto hand = [&](double pitch, double roll, double elbow) {
@@ -353,6 +362,7 @@ inline Sample kidHug(const std::string& robotsDir, const std::string& projectPat
     Task& com = *stack.find("com");
     com.targetPosition.x() = 0.0;
     com.targetPosition.y() = -0.05;
+    com.region = bothFeetRegion();
     // both hands' targets from mirrored arm poses, so that each is reachable
     auto hands = [&](double pitch, double roll, double elbow) {
         const Eigen::VectorXd q = withJoints(model, stance, {{"l_shoulder_pitch", pitch}, {"l_shoulder_roll", roll}, {"l_elbow", elbow},

@@ -70,6 +70,12 @@ struct Task {
     int dof = -1;               // JointValue: the degree of freedom
     double targetValue = 0.0;   // JointValue: rad or m
     Eigen::VectorXd restPose;   // Posture: one value per degree of freedom (rad or m)
+    // CenterOfMass with two controlled axes: where the centre of mass may be, as offsets from
+    // targetPosition along those two axes (m): a convex polygon, counter-clockwise, e.g. the
+    // support polygon inset by a margin. Empty: exactly at the target (the thesis's task). Inside
+    // it the task asks nothing and leaves the lower levels free; outside, its error is the way
+    // back to the polygon's edge.
+    std::vector<Eigen::Vector2d> region;
 
     // LoopClosure: `otherLink` as seen from `link` when the loop is closed
     int otherLink = -1;
@@ -85,7 +91,13 @@ struct Task {
 // Error e (dimension rows, "target minus current", already multiplied by M) and Jacobian J
 // (dimension × dofCount, multiplied by M) of a task for the kinematics in `data`.
 // Call forwardKinematics first.
-void taskError(const Model& model, const KinematicsData& data, const Task& task, Eigen::Ref<Eigen::VectorXd> error);
+// A centre-of-mass task with a region: `regionDepth`, when given, receives how far inside the
+// region the centre of mass is (m; 0 on the edge or outside, +∞ for a task without a region).
+void taskError(const Model& model, const KinematicsData& data, const Task& task, Eigen::Ref<Eigen::VectorXd> error,
+               double* regionDepth = nullptr);
+// Whether a task's region is usable: at least three corners, finite, convex, counter-clockwise,
+// around the target (the origin), on a centre-of-mass task with two controlled axes.
+bool validRegion(const Task& task);
 void taskJacobian(const Model& model, const KinematicsData& data, const Task& task, Eigen::Ref<Eigen::MatrixXd> jacobian);
 
 struct TaskStack {
