@@ -148,6 +148,8 @@ private slots:
     void singularZeroPoseReachesTheOptimum();
     void rhomboidJustOutOfReachSettles();
     void stabilisationKeepsNearSingularLevelsAbove();
+    void balanceRegionLeavesTheBodyFree();
+    void balanceRegionLeadsBackToItsEdge();
     void pseudoinverseMatchesLongDoubleNearSingularity_data();
     void pseudoinverseMatchesLongDoubleNearSingularity();
 };
@@ -681,6 +683,88 @@ void TestSolver::stabilisationKeepsNearSingularLevelsAbove()
     qInfo("finger moved by %.2e m with N³, %.2e m without (steps %.2e and %.2e rad)", leak, plainLeak, step->norm(), plain.norm());
     QVERIFY2(plainLeak > 1e-9, "the case is near-singular enough for the unstabilised step to move the finger");
     QVERIFY2(leak < 1e-3 * plainLeak, qPrintable(QString("the finger moved by %1 m").arg(leak)));
+}
+
+namespace {
+
+// the centre of mass's offset from the balance task's target, on its two controlled axes (m)
+Eigen::Vector2d comOffset(const Model& model, const TaskStack& stack, const Eigen::VectorXd& q)
+{
+    KinematicsData data(model);
+    forwardKinematics(model, data, q);
+    const Task& balance = *stack.find("com");
+    return (centerOfMass(model, data, balance.base) - balance.targetPosition).head<2>();
+}
+
+// the distance from `u` to the square of half-width `half` around the origin (0 inside)
+double outsideSquare(const Eigen::Vector2d& u, double half)
+{
+    return (u.cwiseAbs().array() - half).cwiseMax(0.0).matrix().norm();
+}
+
+} // namespace
+
+void TestSolver::balanceRegionLeavesTheBodyFree()
+{
+    // the hands reach 12 cm forward of a crouch: with the centre of mass held at a point the body
+    // must hold it there exactly; with a region it may move, and stays inside
+    const auto model = load("kid/kid.urdf");
+    Solver solver(model);
+    const auto [left, right] = test::squatHands(*model, 0.5);
+    const Eigen::Vector3d forward(0.12, 0.0, 0.0);
+    TaskStack point = test::humanoidStack(*model, left + forward, right + forward);
+    const auto held = solver.solve(point, Eigen::VectorXd::Zero(model->dofCount()));
+    QVERIFY(held.ok());
+    QVERIFY(comOffset(*model, point, held->q).norm() < 1e-5);
+
+    TaskStack region = point;
+    const double half = 0.03; // m
+    region.find("com")->region = {{-half, -half}, {half, -half}, {half, half}, {-half, half}};
+    const auto free = solver.solve(region, Eigen::VectorXd::Zero(model->dofCount()));
+    QVERIFY(free.ok());
+    const Eigen::Vector2d offset = comOffset(*model, region, free->q);
+    QVERIFY2(offset.norm() > 1e-3, qPrintable(QString("the centre of mass stayed at its point: %1 m").arg(offset.norm())));
+    QVERIFY2(outsideSquare(offset, half) < 1e-5, qPrintable(QString("%1 m outside the region").arg(outsideSquare(offset, half))));
+    // the freedom serves the hands: they end nearer their targets than with the point
+    auto hands = [](const SolveResult& result) {
+        double sum = 0.0;
+        for (const TaskReport& report : result.tasks)
+            if (report.level == 3)
+                sum += report.residual;
+        return sum;
+    };
+    QVERIFY2(hands(*free) <= hands(*held) + 1e-9, qPrintable(QString("%1 m against %2 m").arg(hands(*free)).arg(hands(*held))));
+    QVERIFY(free->status != SolveStatus::BudgetExhausted);
+}
+
+void TestSolver::balanceRegionLeadsBackToItsEdge()
+{
+    // the target 20 cm behind the robot with a 3 cm region: the centre of mass goes to the edge of
+    // the region nearest to where it is, not to the target
+    const auto model = load("kid/kid.urdf");
+    Solver solver(model);
+    const auto [left, right] = test::squatHands(*model, 0.5);
+    TaskStack stack = test::humanoidStack(*model, left, right);
+    const Eigen::VectorXd start = solver.solve(stack, Eigen::VectorXd::Zero(model->dofCount()))->q;
+    Task& balance = *stack.find("com");
+    balance.targetPosition.x() += 0.05;
+    const double half = 0.03;
+    balance.region = {{-half, -half}, {half, -half}, {half, half}, {-half, half}};
+    const auto result = solver.solve(stack, start);
+    QVERIFY(result.ok());
+    const Eigen::Vector2d offset = comOffset(*model, stack, result->q);
+    QVERIFY2(outsideSquare(offset, half) < 1e-5, qPrintable(QString("%1 m outside the region").arg(outsideSquare(offset, half))));
+    QVERIFY2(offset.x() < -half + 0.005, qPrintable(QString("offset %1 m: not at the near edge").arg(offset.x())));
+    // the task reports no error inside its region
+    for (const TaskReport& report : result->tasks)
+        if (report.id == "com")
+            QVERIFY(report.residual < 1e-5);
+    // a region that is not convex around the target is refused, naming the task
+    balance.region = {{0.01, 0.01}, {0.02, 0.01}, {0.02, 0.02}};
+    const auto refused = solver.solve(stack, start);
+    QVERIFY(!refused.ok());
+    QVERIFY2(refused.error().message().find("com") != std::string::npos && refused.error().message().find("region") != std::string::npos,
+             refused.error().message().c_str());
 }
 
 void TestSolver::pseudoinverseMatchesLongDoubleNearSingularity_data()

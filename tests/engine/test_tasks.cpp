@@ -262,12 +262,24 @@ void TestTasks::stackJsonRoundTrip()
     QVERIFY((foot.targetPosition - Eigen::Vector3d(0, -0.1, 0)).norm() < 1e-12);
     const Task& balance = *document->stack.find("balance");
     QVERIFY(balance.linearAxes.axes[0] && balance.linearAxes.axes[1] && !balance.linearAxes.axes[2]);
+    QVERIFY(balance.region.empty());
     QCOMPARE(document->stack.find("rest")->weight, 0.1);
     QVERIFY(document->options.locked[model->findDof("head_pitch")]);
     QCOMPARE(document->options.upperLimits[model->findDof("head_yaw")], 0.5);
     std::ifstream in(path);
-    const nlohmann::json golden = nlohmann::json::parse(in);
+    nlohmann::json golden = nlohmann::json::parse(in);
     QCOMPARE(QString::fromStdString(stackToJson(*model, *document).dump(2)), QString::fromStdString(golden.dump(2)));
+
+    // a balance region (m, offsets on the controlled axes) reads and writes back as well
+    for (nlohmann::json& task : golden["tasks"])
+        if (task["id"] == "balance")
+            task["region_m"] = nlohmann::json::array({{-0.05, -0.02}, {0.05, -0.02}, {0.05, 0.02}, {-0.05, 0.02}});
+    const auto withRegion = stackFromJson(*model, golden, path, "stack");
+    QVERIFY2(withRegion.ok(), withRegion.ok() ? "" : withRegion.error().message().c_str());
+    const Task& region = *withRegion->stack.find("balance");
+    QCOMPARE(region.region.size(), std::size_t(4));
+    QVERIFY((region.region[2] - Eigen::Vector2d(0.05, 0.02)).norm() < 1e-12);
+    QCOMPARE(QString::fromStdString(stackToJson(*model, *withRegion).dump(2)), QString::fromStdString(golden.dump(2)));
 }
 
 void TestTasks::stackJsonErrors_data()
@@ -295,6 +307,16 @@ void TestTasks::stackJsonErrors_data()
                               << "stack.tasks[0].axes.along" << "expected \"x\", \"y\" or \"z\", got 'w'";
     QTest::newRow("weight") << R"({"tasks": [{"id": "a", "kind": "posture", "weight": -1}]})" << "stack.tasks[0].weight" << "must be positive";
     QTest::newRow("no tasks") << R"({"solver": {}})" << "stack.tasks" << "expected an array of tasks";
+    QTest::newRow("region on a position task")
+        << R"({"tasks": [{"id": "a", "kind": "position", "link": "finger", "region_m": [[-1,-1],[1,-1],[1,1]], "target": {"position": [0,0,0]}}]})"
+        << "stack.tasks[0].region_m" << "only a center_of_mass task has a region";
+    QTest::newRow("region away from the target")
+        << R"({"tasks": [{"id": "a", "kind": "center_of_mass", "axes": {"select": "line", "along": "z"}, "region_m": [[1,1],[2,1],[2,2]], "target": {"position": [0,0,0]}}]})"
+        << "stack.tasks[0].region_m"
+        << "expected at least 3 corners of a convex counter-clockwise polygon around the target, on a task with two controlled axes";
+    QTest::newRow("region corner")
+        << R"({"tasks": [{"id": "a", "kind": "center_of_mass", "axes": {"select": "line", "along": "z"}, "region_m": [[-1,-1],[1,"a"],[1,1]], "target": {"position": [0,0,0]}}]})"
+        << "stack.tasks[0].region_m[1][1]" << "expected a number";
 }
 
 void TestTasks::stackJsonErrors()
