@@ -355,6 +355,52 @@ std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> points)
     return hull;
 }
 
+// Joint weights (the thesis's W: a heavier joint moves less) that make the body move as an
+// animator expects when a hand or the head is dragged: the nearer chain first. A joint d movable
+// joints away from the nearest hand, tool or head weighs 2^d, at most 16: on the bundled
+// humanoid the elbow 1, the shoulder 2 and 4, the hip yaw 4 (the trunk is two joints below the
+// head), the rest of the legs 8 and 16, so that a hand drag bends the arm before it turns the
+// trunk, and the legs last. Empty (all 1) when the robot has no such links.
+Eigen::VectorXd nearerChainFirst(const Model& model, const RobotRoles& roles)
+{
+    std::vector<int> effectors = roles.tools;
+    if (roles.head >= 0)
+        effectors.push_back(roles.head);
+    if (effectors.empty() || model.dofCount() == 0)
+        return {};
+    // links' distances in movable joints from the nearest effector (fixed joints cost nothing);
+    // the tree is small and its edges cost 0 or 1: relax until nothing changes
+    const int unreached = std::numeric_limits<int>::max() / 2;
+    std::vector<int> distance(model.linkCount(), unreached);
+    for (const int link : effectors)
+        distance[link] = 0;
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (const Joint& joint : model.joints) {
+            if (joint.parentLink < 0 || joint.childLink < 0)
+                continue;
+            const int cost = joint.movable() ? 1 : 0;
+            int& a = distance[joint.parentLink];
+            int& b = distance[joint.childLink];
+            if (b + cost < a) {
+                a = b + cost;
+                changed = true;
+            }
+            if (a + cost < b) {
+                b = a + cost;
+                changed = true;
+            }
+        }
+    }
+    Eigen::VectorXd weights = Eigen::VectorXd::Ones(model.dofCount());
+    for (int dof = 0; dof < model.dofCount(); ++dof) {
+        const Joint& joint = model.joints[model.dofJoints[dof]];
+        const int d = std::min(distance[joint.parentLink], distance[joint.childLink]);
+        weights[dof] = d >= unreached ? 16.0 : std::min(16.0, std::ldexp(1.0, d));
+    }
+    return weights;
+}
+
 // A convex counter-clockwise polygon with each edge moved inward by `margin` (m); empty when
 // nothing is left.
 std::vector<Eigen::Vector2d> insetPolygon(const std::vector<Eigen::Vector2d>& polygon, double margin)
@@ -853,6 +899,8 @@ RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::
         // the pinned feet must stay where they are: a tight tolerance on every level
         setup.stack.options.tolerance = 1e-7;
     }
+    if (legged)
+        setup.stack.options.jointWeights = nearerChainFirst(model, roles);
     return setup;
 }
 
