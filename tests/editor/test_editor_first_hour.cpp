@@ -30,6 +30,7 @@
 #include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
+#include <QTableWidget>
 #include <QToolButton>
 #include <QToolTip>
 #include <QUndoStack>
@@ -61,6 +62,7 @@ private slots:
     void typedJointValueSurvivesTheNextDrag();
     void typedJointValueCanLockTheJoint();
     void typedJointValueOnAKeyStaysOnThatKey();
+    void dragMovesTheNearerChainNotTheHead();
 };
 
 namespace {
@@ -567,13 +569,15 @@ void TestEditorFirstHour::viewportRightClickOffersTheLinkMenu()
 
 void TestEditorFirstHour::typedJointValueSurvivesTheNextDrag()
 {
-    // a humanoid fresh from its URDF: the automatic setup's rest pose holds every joint
+    // a humanoid fresh from its URDF: the automatic setup's rest pose holds every joint, and its
+    // head task holds the head's orientation
     Window w(QString::fromStdString(test::robotPath("kid/kid.urdf")));
     QVERIFY(w.opened);
     Document& document = w.document();
     JointPanel& panel = *w.window.jointPanel();
     QCOMPARE(document.editScope(), EditScope::RestPose);
-    const int yaw = document.model().findDof("head_yaw");
+    const Model& model = document.model();
+    const int yaw = model.findDof("head_yaw");
     typeJointValue(panel, yaw, 30.0);
     QVERIFY2(std::abs(degrees(document.configuration()[yaw]) - 30.0) < 0.05, qPrintable(QString::number(degrees(document.configuration()[yaw]))));
     // the value became the rest target, visibly, and is authored (saved with the project)
@@ -586,15 +590,29 @@ void TestEditorFirstHour::typedJointValueSurvivesTheNextDrag()
     QVERIFY(posture);
     QVERIFY(std::abs(degrees(posture->restPose[yaw]) - 30.0) < 0.05);
     QVERIFY2(document.undoStack()->undoText().contains(QStringLiteral("rest target")), qPrintable(document.undoStack()->undoText()));
-    // the next drag of a hand leaves the head where the user put it
+    // the head task was carried along: the next drag of a hand keeps the head looking where the
+    // user turned it (the body may turn a little under it; the head's orientation stays)
+    const int head = model.findLink("head");
+    const Eigen::Quaterniond looking(document.linkInWorld(head).linear());
     dragLink(document, "r_hand", Eigen::Vector3d(0.04, -0.03, 0.05));
-    QVERIFY2(std::abs(degrees(document.configuration()[yaw]) - 30.0) < 0.1, qPrintable(QString::number(degrees(document.configuration()[yaw]))));
+    const double turned = degrees(Eigen::Quaterniond(document.linkInWorld(head).linear()).angularDistance(looking));
+    QVERIFY2(turned < 0.5, qPrintable(QStringLiteral("the head turned %1°").arg(turned)));
     Window::settle();
     QCOMPARE(panel.table()->item(yaw, JointPanel::Rest)->text(), QStringLiteral("30.0 °"));
     // undo of the drag, then of the value: the rest target is back to the setup's
     document.undoStack()->undo();
     document.undoStack()->undo();
     QVERIFY(std::abs(document.restTarget(yaw)) < 1e-9);
+
+    // the sample, whose head no task holds: the rest target alone keeps the typed value through
+    // a drag of a hand (an unkeyed change there, as the clip has keys)
+    Window sample;
+    QVERIFY(sample.opened);
+    Document& wave = sample.document();
+    typeJointValue(*sample.window.jointPanel(), yaw, -25.0);
+    QCOMPARE(wave.editScope(), EditScope::Unkeyed);
+    dragLink(wave, "r_hand", Eigen::Vector3d(0.03, -0.02, 0.04));
+    QVERIFY2(std::abs(degrees(wave.configuration()[yaw]) + 25.0) < 0.1, qPrintable(QString::number(degrees(wave.configuration()[yaw]))));
 }
 
 void TestEditorFirstHour::typedJointValueCanLockTheJoint()
@@ -659,6 +677,43 @@ void TestEditorFirstHour::typedJointValueOnAKeyStaysOnThatKey()
     document.finishEvaluation();
     QVERIFY(std::abs(degrees(document.restTarget(pitch)) - 20.0) < 0.05);
     QVERIFY(std::abs(degrees(document.configuration()[pitch]) - 20.0) < 0.5);
+}
+
+void TestEditorFirstHour::dragMovesTheNearerChainNotTheHead()
+{
+    // the sample with its left hand pinned: a drag of the right hand moves the right arm; the head,
+    // far from it, stays put, and no joint off that arm is driven to a limit
+    Window w;
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    const Model& model = document.model();
+    document.pinLink(model.findLink("l_hand"), PinMode::Pose);
+    const Eigen::VectorXd before = document.configuration();
+    dragLink(document, "r_hand", Eigen::Vector3d(0.04, -0.04, 0.05));
+    const Eigen::VectorXd after = document.configuration();
+    for (const char* head : {"head_yaw", "head_pitch"}) {
+        const int dof = model.findDof(head);
+        QVERIFY2(std::abs(degrees(after[dof] - before[dof])) < 1.0,
+                 qPrintable(QStringLiteral("%1 moved %2°").arg(head).arg(degrees(after[dof] - before[dof]))));
+    }
+    const Eigen::VectorXd lower = document.lowerLimits(), upper = document.upperLimits();
+    for (int d = 0; d < model.dofCount(); ++d) {
+        const std::string& joint = model.joints[model.dofJoints[d]].name;
+        if (joint.rfind("r_", 0) == 0 && joint.find("shoulder") != std::string::npos)
+            continue; // the dragged arm may stretch
+        if (joint == "r_elbow")
+            continue;
+        const double margin = 1.0 * M_PI / 180.0;
+        const bool atLimit = after[d] < lower[d] + margin || after[d] > upper[d] - margin;
+        const bool wasAtLimit = before[d] < lower[d] + margin || before[d] > upper[d] - margin;
+        QVERIFY2(!atLimit || wasAtLimit, qPrintable(QStringLiteral("%1 was driven to its limit (%2°)").arg(QString::fromStdString(joint)).arg(degrees(after[d]))));
+    }
+    // the hand followed, and the solver settled within the drag's frame budget
+    QVERIFY(document.lastSolve());
+    QVERIFY2(document.lastSolve()->status != SolveStatus::BudgetExhausted, std::string(toString(document.lastSolve()->status)).c_str());
+    for (const TaskReport& report : document.lastSolve()->tasks)
+        if (report.id == "r_hand")
+            QVERIFY2(report.residual < 0.005, qPrintable(QString::number(report.residual)));
 }
 
 QTEST_MAIN(TestEditorFirstHour)

@@ -172,6 +172,52 @@ void Document::cancelDrag()
 
 namespace {
 
+// Whether `joint` lies between the URDF's root and `link`: it moves the link relative to the root.
+bool jointMovesLink(const Model& model, int joint, int link)
+{
+    while (link >= 0) {
+        const int parent = model.links[link].parentJoint;
+        if (parent < 0)
+            return false;
+        if (parent == joint)
+            return true;
+        link = model.joints[parent].parentLink;
+    }
+    return false;
+}
+
+// The shown targets of the tasks below level 1 whose link `joint` moves and whose base it does
+// not, set to where state.q puts their links (base link frame).
+void carryTargets(const Model& model, int joint, DocumentState& state)
+{
+    KinematicsData data(model);
+    bool computed = false;
+    for (Task& task : state.shown.tasks) {
+        if (task.link < 0 || task.level <= 1 || task.kind == TaskKind::LoopClosure)
+            continue;
+        if (!jointMovesLink(model, joint, task.link) || jointMovesLink(model, joint, task.base))
+            continue;
+        if (!computed) {
+            forwardKinematics(model, data, state.q);
+            computed = true;
+        }
+        const Eigen::Isometry3d placement = relativeTransform(model, data, task.base, task.link);
+        switch (task.kind) {
+        case TaskKind::Position:
+        case TaskKind::Orientation:
+        case TaskKind::Pose:
+            task.targetPosition = placement * task.pointInLink;
+            task.targetOrientation = Eigen::Quaterniond(placement.linear());
+            break;
+        case TaskKind::AxisAlignment:
+            task.targetDirection = placement.linear() * task.axisInLink;
+            break;
+        default:
+            break;
+        }
+    }
+}
+
 // Applies a structural edit to the authored tasks and to the shown ones alike.
 template <typename Edit>
 void editTasks(DocumentState& state, Edit&& edit)
@@ -427,6 +473,10 @@ void Document::setJointValue(int dof, double value, bool resolve, int dragId)
         next.stack.options.locked[dof] = true;
     }
     const QString text = asRestTarget ? tr("Set %1 (rest target)").arg(name) : tr("Set %1 (locked)").arg(name);
+    // the tasks the joint carries (on links beyond it, seen from a base it does not move) move
+    // with it, other than the top level's pins and feet: their targets go where the new value
+    // puts their links, so that they do not pull the joint back
+    carryTargets(*m_model, m_model->dofJoints[dof], next);
     next.lastSolve.reset();
     if (resolve) {
         // hold the joint where the user put it while the rest of the body restores the tasks
