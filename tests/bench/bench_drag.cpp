@@ -7,23 +7,37 @@
 //   xvfb-run -a -s "-screen 0 1400x900x24" env QT_QPA_PLATFORM=xcb tests/bench/bench_drag
 // and says why it skipped otherwise. Without a GPU, Xvfb's GLX is Mesa's llvmpipe: a CPU
 // rasteriser too, so those figures are not a GPU's.
+//
+// dragStepInTheWindow is the whole path a user waits for: the editor's window at its default
+// size with the sample open, the mouse pressed on the robot's right hand, then each step a mouse
+// move posted to the viewport and the time until its frame is on screen (frameSwapped, then
+// glFinish). Its counters split a step: the move's handling (solve_ms of it the solve, the rest
+// the document's listeners), paintGL_ms, and rest_ms (widgets repainting, composition, swap).
 
 #include <marionette/editor/document.hpp>
 #include <marionette/editor/mainwindow.hpp>
 #include <marionette/editor/viewport.hpp>
 
+#include <marionette/render/picking.hpp>
+
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QImage>
+#include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
 #include <QOpenGLWidget>
+#include <QSettings>
+#include <QStandardPaths>
+#include <QWindow>
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <memory>
+#include <optional>
+#include <vector>
 
 using namespace marionette;
 using namespace marionette::editor;
@@ -154,6 +168,173 @@ void hardwareDragUpdate(benchmark::State& state, bool solve)
     viewport.hide();
 }
 
+// Processes events until `done()` or `ms` pass; returns done().
+template <typename Done> bool processUntil(Done done, int ms)
+{
+    QElapsedTimer waited;
+    waited.start();
+    while (!done() && waited.elapsed() < ms)
+        QApplication::processEvents(QEventLoop::AllEvents, 10);
+    return done();
+}
+
+// Processes events until no frame has been swapped for `quietMs` (or 10 s pass).
+void settle(const int& swaps, int quietMs)
+{
+    QElapsedTimer waited;
+    waited.start();
+    int seen = swaps;
+    QElapsedTimer quiet;
+    quiet.start();
+    while (quiet.elapsed() < quietMs && waited.elapsed() < 10000) {
+        QApplication::processEvents(QEventLoop::AllEvents, 10);
+        if (swaps != seen)
+            seen = swaps, quiet.restart();
+    }
+}
+
+// A widget pixel near where `link`'s origin projects at which a press picks `link`.
+std::optional<QPointF> pixelOnLink(const Viewport& viewport, const Document& document, int link)
+{
+    const auto origin = viewport.project(document.linkInWorld(link).translation());
+    if (!origin)
+        return std::nullopt;
+    const render::Scene scene = viewport.scene();
+    for (int radius = 0; radius <= 20; radius += 2)
+        for (int dy = -radius; dy <= radius; dy += 2)
+            for (int dx = -radius; dx <= radius; dx += 2) {
+                const QPointF pixel = *origin + QPointF(dx, dy);
+                const auto hit = render::pickPixel(scene, viewport.width(), viewport.height(), Eigen::Vector2d(pixel.x(), pixel.y()));
+                if (hit && hit->link == link)
+                    return pixel;
+            }
+    return std::nullopt;
+}
+
+void postMouse(Viewport& viewport, QEvent::Type type, const QPointF& position, Qt::MouseButtons buttons)
+{
+    const Qt::MouseButton button = type == QEvent::MouseMove ? Qt::NoButton : Qt::LeftButton;
+    QApplication::postEvent(&viewport, new QMouseEvent(type, position, viewport.mapToGlobal(position), button, buttons, Qt::NoModifier));
+}
+
+void dragStepInTheWindow(benchmark::State& state)
+{
+    if (QGuiApplication::platformName() == QLatin1String("offscreen")) {
+        state.SkipWithError("no OpenGL on the offscreen platform: run under xvfb-run -a -s \"-screen 0 1400x900x24\" "
+                            "with QT_QPA_PLATFORM=xcb");
+        return;
+    }
+    // the window at its default size: no geometry or docks restored from a user's settings
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("MarionetteBench"));
+    QSettings().clear();
+    MainWindow window;
+    Viewport& viewport = *window.viewport();
+    if (viewport.backend() != Viewport::Backend::Hardware) {
+        state.SkipWithError(qPrintable(QStringLiteral("Qt cannot create an OpenGL 3.3 core context on the %1 platform")
+                                           .arg(QGuiApplication::platformName())));
+        return;
+    }
+    window.show();
+    if (!processUntil([&] { return window.windowHandle() && window.windowHandle()->isExposed(); }, 10000)) {
+        state.SkipWithError("the editor's window was not shown within 10 s");
+        return;
+    }
+    if (MainWindow::sampleProject().isEmpty() || !window.openFile(MainWindow::sampleProject())) {
+        state.SkipWithError("the sample project did not open");
+        return;
+    }
+    viewport.waitForMeshes();
+    auto* view = viewport.findChild<QOpenGLWidget*>();
+    if (!view || !processUntil([&] { return view->isValid() && viewport.lastFrameMs() > 0.0; }, 10000)) {
+        state.SkipWithError("the viewport's QOpenGLWidget drew no frame within 10 s");
+        return;
+    }
+    int swaps = 0;
+    QObject::connect(view, &QOpenGLWidget::frameSwapped, [&swaps] { ++swaps; });
+    settle(swaps, 300);
+    view->makeCurrent();
+    QOpenGLFunctions* gl = view->context()->functions();
+    const QString renderer = QString::fromLatin1(reinterpret_cast<const char*>(gl->glGetString(GL_RENDERER)));
+    view->doneCurrent();
+    state.SetLabel(qPrintable(QStringLiteral("%1, window %2×%3, viewport %4×%5")
+                                  .arg(renderer).arg(window.width()).arg(window.height()).arg(viewport.width()).arg(viewport.height())));
+
+    // press on the right hand: the drag session starts and the panels follow the selection
+    Document& document = *window.document();
+    const auto grab = pixelOnLink(viewport, document, document.model().findLink("r_hand"));
+    if (!grab) {
+        state.SkipWithError("the sample's right hand is not under the mouse anywhere near where its origin projects");
+        return;
+    }
+    postMouse(viewport, QEvent::MouseButtonPress, *grab, Qt::LeftButton);
+    if (!processUntil([&] { return viewport.toolState() == Viewport::ToolState::Dragging; }, 5000)) {
+        state.SkipWithError("a press on the right hand started no drag");
+        return;
+    }
+    settle(swaps, 300);
+
+    int step = 0;
+    // the mouse to and fro in 3 px steps, as under a hand dragging slowly
+    const auto position = [&] {
+        const int k = step % 20 < 10 ? step % 10 : 10 - step % 10;
+        ++step;
+        return *grab + QPointF(3.0 * k, -3.0 * k);
+    };
+    std::vector<double> steps;
+    double handledMs = 0.0, solveMs = 0.0, paintMs = 0.0;
+    const auto dragStep = [&]() -> std::optional<double> {
+        const int before = swaps;
+        QElapsedTimer timer;
+        timer.start();
+        postMouse(viewport, QEvent::MouseMove, position(), Qt::LeftButton);
+        // the move's handling on its own (solve, the document's signals and their listeners),
+        // then the event loop until the viewport's frame is on screen
+        QCoreApplication::sendPostedEvents(&viewport, QEvent::MouseMove);
+        const double handled = timer.nsecsElapsed() * 1e-6;
+        while (swaps == before && timer.elapsed() < 5000)
+            QApplication::processEvents(QEventLoop::AllEvents);
+        if (swaps == before)
+            return std::nullopt;
+        view->makeCurrent();
+        gl->glFinish();
+        view->doneCurrent();
+        const double total = timer.nsecsElapsed() * 1e-6;
+        handledMs += handled;
+        paintMs += viewport.lastFrameMs();
+        if (const auto& solve = document.lastSolve())
+            solveMs += solve->timeMs;
+        return total;
+    };
+    for (int warmUp = 0; warmUp < 5; ++warmUp)
+        dragStep();
+    handledMs = solveMs = paintMs = 0.0;
+    for (auto _ : state) {
+        const auto ms = dragStep();
+        if (!ms) {
+            state.SkipWithError("a drag step drew no frame within 5 s");
+            break;
+        }
+        steps.push_back(*ms);
+    }
+    postMouse(viewport, QEvent::MouseButtonRelease, *grab, Qt::NoButton);
+    settle(swaps, 300);
+    if (steps.empty())
+        return;
+    const double n = double(steps.size());
+    std::sort(steps.begin(), steps.end());
+    double sum = 0.0;
+    for (const double ms : steps)
+        sum += ms;
+    state.counters["step_ms_mean"] = sum / n;
+    state.counters["step_ms_median"] = steps[steps.size() / 2];
+    state.counters["step_ms_p90"] = steps[std::min(steps.size() - 1, std::size_t(0.9 * n))];
+    state.counters["handled_ms"] = handledMs / n;
+    state.counters["solve_ms"] = solveMs / n;
+    state.counters["paintGL_ms"] = paintMs / n;
+    state.counters["rest_ms"] = (sum - handledMs - paintMs) / n;
+}
+
 void solveAndSoftwareRedraw960x540(benchmark::State& state) { dragUpdate(state, true); }
 void solveOnly(benchmark::State& state) { dragUpdate(state, false); }
 void solveAndHardwareRedraw960x540(benchmark::State& state) { hardwareDragUpdate(state, true); }
@@ -165,6 +346,7 @@ BENCHMARK(solveAndSoftwareRedraw960x540)->Unit(benchmark::kMillisecond)->MinTime
 BENCHMARK(solveOnly)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(solveAndHardwareRedraw960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(hardwareRedrawOnly960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(dragStepInTheWindow)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(60);
 
 int main(int argc, char** argv)
 {
