@@ -193,22 +193,17 @@ void settle(const int& swaps, int quietMs)
     }
 }
 
-// A widget pixel near where `link`'s origin projects at which a press picks `link`.
-std::optional<QPointF> pixelOnLink(const Viewport& viewport, const Document& document, int link)
+// The widget pixel where `link`'s origin projects, when a press there grabs the robot (the
+// sample's r_hand has no shape of its own: its origin is the fist's centre, on r_lower_arm).
+std::optional<QPointF> pixelOn(const Viewport& viewport, const Document& document, int link)
 {
-    const auto origin = viewport.project(document.linkInWorld(link).translation());
-    if (!origin)
+    const auto pixel = viewport.project(document.linkInWorld(link).translation());
+    if (!pixel)
         return std::nullopt;
-    const render::Scene scene = viewport.scene();
-    for (int radius = 0; radius <= 20; radius += 2)
-        for (int dy = -radius; dy <= radius; dy += 2)
-            for (int dx = -radius; dx <= radius; dx += 2) {
-                const QPointF pixel = *origin + QPointF(dx, dy);
-                const auto hit = render::pickPixel(scene, viewport.width(), viewport.height(), Eigen::Vector2d(pixel.x(), pixel.y()));
-                if (hit && hit->link == link)
-                    return pixel;
-            }
-    return std::nullopt;
+    const auto hit = render::pickPixel(viewport.scene(), viewport.width(), viewport.height(), Eigen::Vector2d(pixel->x(), pixel->y()));
+    if (!hit)
+        return std::nullopt;
+    return pixel;
 }
 
 void postMouse(Viewport& viewport, QEvent::Type type, const QPointF& position, Qt::MouseButtons buttons)
@@ -262,9 +257,9 @@ void dragStepInTheWindow(benchmark::State& state)
 
     // press on the right hand: the drag session starts and the panels follow the selection
     Document& document = *window.document();
-    const auto grab = pixelOnLink(viewport, document, document.model().findLink("r_hand"));
+    const auto grab = pixelOn(viewport, document, document.model().findLink("r_hand"));
     if (!grab) {
-        state.SkipWithError("the sample's right hand is not under the mouse anywhere near where its origin projects");
+        state.SkipWithError("no part of the robot is under the pixel where the sample's right hand projects");
         return;
     }
     postMouse(viewport, QEvent::MouseButtonPress, *grab, Qt::LeftButton);
