@@ -29,6 +29,7 @@
 #include <QOpenGLWidget>
 #include <QSettings>
 #include <QStandardPaths>
+#include <QTimer>
 #include <QWindow>
 
 #include <benchmark/benchmark.h>
@@ -168,28 +169,47 @@ void hardwareDragUpdate(benchmark::State& state, bool solve)
     viewport.hide();
 }
 
-// Processes events until `done()` or `ms` pass; returns done().
+// Runs the event loop (sleeping while there is nothing to do, as the editor's does) for `ms`.
+void runEventLoop(int ms)
+{
+    QEventLoop loop;
+    QTimer::singleShot(ms, &loop, &QEventLoop::quit);
+    loop.exec();
+}
+
+// Runs the event loop until `done()` or `ms` pass; returns done().
 template <typename Done> bool processUntil(Done done, int ms)
 {
     QElapsedTimer waited;
     waited.start();
     while (!done() && waited.elapsed() < ms)
-        QApplication::processEvents(QEventLoop::AllEvents, 10);
+        runEventLoop(10);
     return done();
 }
 
-// Processes events until no frame has been swapped for `quietMs` (or 10 s pass).
+// Runs the event loop until `view` swaps a frame or `ms` pass; returns whether it did.
+bool waitForFrame(QOpenGLWidget& view, int ms)
+{
+    QEventLoop loop;
+    bool swapped = false;
+    QObject::connect(&view, &QOpenGLWidget::frameSwapped, &loop, [&] {
+        swapped = true;
+        loop.quit();
+    });
+    QTimer::singleShot(ms, &loop, &QEventLoop::quit);
+    loop.exec();
+    return swapped;
+}
+
+// Runs the event loop until no frame has been swapped for `quietMs` (or 10 s pass).
 void settle(const int& swaps, int quietMs)
 {
     QElapsedTimer waited;
     waited.start();
-    int seen = swaps;
-    QElapsedTimer quiet;
-    quiet.start();
-    while (quiet.elapsed() < quietMs && waited.elapsed() < 10000) {
-        QApplication::processEvents(QEventLoop::AllEvents, 10);
-        if (swaps != seen)
-            seen = swaps, quiet.restart();
+    int seen = -1;
+    while (swaps != seen && waited.elapsed() < 10000) {
+        seen = swaps;
+        runEventLoop(quietMs);
     }
 }
 
@@ -279,7 +299,6 @@ void dragStepInTheWindow(benchmark::State& state)
     std::vector<double> steps;
     double handledMs = 0.0, solveMs = 0.0, paintMs = 0.0;
     const auto dragStep = [&]() -> std::optional<double> {
-        const int before = swaps;
         QElapsedTimer timer;
         timer.start();
         postMouse(viewport, QEvent::MouseMove, position(), Qt::LeftButton);
@@ -287,9 +306,7 @@ void dragStepInTheWindow(benchmark::State& state)
         // then the event loop until the viewport's frame is on screen
         QCoreApplication::sendPostedEvents(&viewport, QEvent::MouseMove);
         const double handled = timer.nsecsElapsed() * 1e-6;
-        while (swaps == before && timer.elapsed() < 5000)
-            QApplication::processEvents(QEventLoop::AllEvents);
-        if (swaps == before)
+        if (!waitForFrame(*view, 5000))
             return std::nullopt;
         view->makeCurrent();
         gl->glFinish();
