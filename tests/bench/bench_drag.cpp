@@ -11,8 +11,9 @@
 // dragStepInTheWindow is the whole path a user waits for: the editor's window at its default
 // size with the sample open, the mouse pressed on the robot's right hand, then each step a mouse
 // move posted to the viewport and the time until its frame is on screen (frameSwapped, then
-// glFinish). Its counters split a step: the move's handling (solve_ms of it the solve, the rest
-// the document's listeners), paintGL_ms, and rest_ms (widgets repainting, composition, swap).
+// glFinish). Its counters split a step: the move's handling (handled_ms: solve_ms of it the
+// solve, the rest the document's listeners), paintGL_ms, and rest_ms: the other widgets
+// repainting, compose_ms (the window's composition and the swap) and finish_ms (glFinish after).
 
 #include <marionette/editor/document.hpp>
 #include <marionette/editor/mainwindow.hpp>
@@ -297,7 +298,10 @@ void dragStepInTheWindow(benchmark::State& state)
         return *grab + QPointF(3.0 * k, -3.0 * k);
     };
     std::vector<double> steps;
-    double handledMs = 0.0, solveMs = 0.0, paintMs = 0.0;
+    double handledMs = 0.0, solveMs = 0.0, paintMs = 0.0, composeMs = 0.0, finishMs = 0.0;
+    // the composition of the window (the viewport's frame and the other widgets) and the swap
+    QElapsedTimer composing;
+    QObject::connect(view, &QOpenGLWidget::aboutToCompose, [&composing] { composing.start(); });
     const auto dragStep = [&]() -> std::optional<double> {
         QElapsedTimer timer;
         timer.start();
@@ -308,10 +312,13 @@ void dragStepInTheWindow(benchmark::State& state)
         const double handled = timer.nsecsElapsed() * 1e-6;
         if (!waitForFrame(*view, 5000))
             return std::nullopt;
+        const double swapped = timer.nsecsElapsed() * 1e-6;
+        composeMs += composing.nsecsElapsed() * 1e-6;
         view->makeCurrent();
         gl->glFinish();
         view->doneCurrent();
         const double total = timer.nsecsElapsed() * 1e-6;
+        finishMs += total - swapped;
         handledMs += handled;
         paintMs += viewport.lastFrameMs();
         if (const auto& solve = document.lastSolve())
@@ -320,7 +327,7 @@ void dragStepInTheWindow(benchmark::State& state)
     };
     for (int warmUp = 0; warmUp < 5; ++warmUp)
         dragStep();
-    handledMs = solveMs = paintMs = 0.0;
+    handledMs = solveMs = paintMs = composeMs = finishMs = 0.0;
     for (auto _ : state) {
         const auto ms = dragStep();
         if (!ms) {
@@ -344,6 +351,8 @@ void dragStepInTheWindow(benchmark::State& state)
     state.counters["handled_ms"] = handledMs / n;
     state.counters["solve_ms"] = solveMs / n;
     state.counters["paintGL_ms"] = paintMs / n;
+    state.counters["compose_ms"] = composeMs / n;
+    state.counters["finish_ms"] = finishMs / n;
     state.counters["rest_ms"] = (sum - handledMs - paintMs) / n;
 }
 
