@@ -28,6 +28,7 @@ private slots:
     void mirroredMeshIsLitOutside();
     void texturesAreMapped();
     void sameFrameTwiceIsIdentical();
+    void reducedFrameIsStretchedToFullSize();
     void twoThreadsTwoContexts();
     void ghostsAreTranslucent();
     void ghostsDoNotHideEachOther_data();
@@ -264,6 +265,72 @@ void TestRender::sameFrameTwiceIsIdentical()
     QVERIFY(!first.isNull());
     QVERIFY(first == second);
     QVERIFY(countNot(first, background) > width * height / 20); // and it is not empty
+}
+
+namespace {
+
+// How far a reduced frame is from the full one: the mean channel difference, the pixels that
+// differ by more than 0.15, and the robot's pixels (not background) in each.
+struct Closeness {
+    double meanDifference = 0.0;
+    int differing = 0;
+    int robotFull = 0, robotReduced = 0;
+};
+
+Closeness compare(const QImage& full, const QImage& reduced)
+{
+    Closeness c;
+    for (int y = 0; y < full.height(); ++y)
+        for (int x = 0; x < full.width(); ++x) {
+            const Eigen::Vector2d pixel(x, y);
+            const float d = (rgb(full, pixel) - rgb(reduced, pixel)).cwiseAbs().maxCoeff();
+            c.meanDifference += d;
+            c.differing += d > 0.15f;
+            c.robotFull += !isBackground(full, pixel);
+            c.robotReduced += !isBackground(reduced, pixel);
+        }
+    c.meanDifference /= double(full.width()) * full.height();
+    return c;
+}
+
+} // namespace
+
+void TestRender::reducedFrameIsStretchedToFullSize()
+{
+    const Posed kid = posed(test::robotPath("kid/kid.urdf"));
+    QVERIFY(kid.visuals);
+    Scene scene = plainScene(kid);
+    frameBounds(scene.camera, robotBounds(*kid.visuals, kid.linkInWorld), double(width) / height);
+    scene.options.samples = 1; // what a reduced frame is drawn with
+    // a ghost beside the robot: its depth juggling happens at the reduced size too
+    RobotInstance ghost = scene.robots[0];
+    ghost.tint = Eigen::Vector4f(0.55f, 0.7f, 1.0f, 0.35f);
+    for (Eigen::Isometry3d& placement : ghost.linkInWorld)
+        placement.pretranslate(Eigen::Vector3d(0.0, 0.25, 0.0));
+    for (const bool withGhost : {false, true}) {
+        if (withGhost)
+            scene.robots.push_back(ghost);
+        const QImage full = m_renderer->render(scene, width, height);
+        // scale 1 is the plain frame, pixel for pixel
+        Scene same = scene;
+        same.options.resolutionScale = 1.0;
+        QVERIFY(m_renderer->render(same, width, height) == full);
+
+        Scene reduced = scene;
+        reduced.options.resolutionScale = 0.5;
+        const QImage half = m_renderer->render(reduced, width, height);
+        keep(full, withGhost ? QStringLiteral("reduced-full-ghost") : QStringLiteral("reduced-full"));
+        keep(half, withGhost ? QStringLiteral("reduced-half-ghost") : QStringLiteral("reduced-half"));
+        QCOMPARE(half.size(), QSize(width, height));
+        QVERIFY(half != full); // drawn at 320 × 240 indeed
+        // the same picture: the robot where it was, differing only along edges
+        const Closeness c = compare(full, half);
+        const QString figures = QStringLiteral("ghost %1: mean difference %2, %3 pixels differ, robot %4 / %5 pixels")
+                                    .arg(withGhost).arg(c.meanDifference).arg(c.differing).arg(c.robotFull).arg(c.robotReduced);
+        QVERIFY2(c.meanDifference < 0.01, qPrintable(figures));
+        QVERIFY2(c.differing < width * height / 50, qPrintable(figures));
+        QVERIFY2(std::abs(c.robotFull - c.robotReduced) < c.robotFull / 10, qPrintable(figures));
+    }
 }
 
 void TestRender::twoThreadsTwoContexts()

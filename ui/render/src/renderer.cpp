@@ -180,7 +180,7 @@ struct Renderer::Impl {
     void addPolygon(const std::vector<Eigen::Vector3d>& vertices, const Eigen::Vector4f& fill, const Eigen::Vector4f& outline);
     void drawGhosts(const Scene& scene, int width, int height);
     void drawOnTop(const Scene& scene);
-    void drawScene(const Scene& scene, int width, int height);
+    void drawScene(const Scene& scene, int width, int height, double aspect);
 };
 
 GLuint Renderer::Impl::compile(GLenum type, const char* source)
@@ -711,11 +711,12 @@ void Renderer::Impl::drawOnTop(const Scene& scene)
     gl.Enable(GL_DEPTH_TEST);
 }
 
-void Renderer::Impl::drawScene(const Scene& scene, int width, int height)
+// aspect: the frame's width / height, which a reduced drawing's rounded size only approximates
+void Renderer::Impl::drawScene(const Scene& scene, int width, int height, double aspect)
 {
     const RenderOptions& options = scene.options;
     const Camera& camera = scene.camera;
-    viewProjection = (camera.projection(double(width) / height) * camera.view()).cast<float>();
+    viewProjection = (camera.projection(aspect) * camera.view()).cast<float>();
     eye = camera.eye().cast<float>();
 
     gl.Viewport(0, 0, width, height);
@@ -801,28 +802,35 @@ FrameStats Renderer::render(const Scene& scene, unsigned framebuffer, int width,
     m->stats = {};
     if (!m->ok || width <= 0 || height <= 0)
         return m->stats;
-    const int samples = std::min(scene.options.samples, m->maxSamples);
+    const double aspect = double(width) / height;
+    // a reduced frame: fewer pixels to shade, stretched back up; a multisample resolve cannot
+    // stretch, so it is single-sampled
+    const double scale = scene.options.resolutionScale;
+    const bool reduced = scale > 0.0 && scale < 1.0;
+    const int drawWidth = reduced ? std::max(1, int(std::lround(width * scale))) : width;
+    const int drawHeight = reduced ? std::max(1, int(std::lround(height * scale))) : height;
+    const int samples = reduced ? 1 : std::min(scene.options.samples, m->maxSamples);
     // ghosts save and restore depth by blits, which need a depth format the renderer knows
     const bool ghosts = std::any_of(scene.robots.begin(), scene.robots.end(),
                                     [](const RobotInstance& r) { return r.visuals && r.tint.w() < 0.999f; });
-    if (samples > 1 || (ghosts && framebuffer != m->resolveFbo)) {
-        // draw into the renderer's own buffer (multisampled or not), then blit into the caller's
-        m->ensureMultisampleBuffer(width, height, samples);
+    if (reduced || samples > 1 || (ghosts && framebuffer != m->resolveFbo)) {
+        // draw into the renderer's own buffer (multisampled, smaller or plain), then blit into the caller's
+        m->ensureMultisampleBuffer(drawWidth, drawHeight, samples);
         m->gl.BindFramebuffer(GL_FRAMEBUFFER, m->msFbo);
         if (samples > 1)
             m->gl.Enable(GL_MULTISAMPLE);
         m->drawFbo = m->msFbo;
         m->drawSamples = m->msSamples;
-        m->drawScene(scene, width, height);
+        m->drawScene(scene, drawWidth, drawHeight, aspect);
         m->gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m->msFbo);
         m->gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
-        m->gl.BlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        m->gl.BlitFramebuffer(0, 0, drawWidth, drawHeight, 0, 0, width, height, GL_COLOR_BUFFER_BIT, reduced ? GL_LINEAR : GL_NEAREST);
         m->gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     } else {
         m->gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer);
         m->drawFbo = framebuffer;
         m->drawSamples = 0;
-        m->drawScene(scene, width, height);
+        m->drawScene(scene, width, height, aspect);
     }
     return m->stats;
 }

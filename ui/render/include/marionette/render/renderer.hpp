@@ -37,7 +37,8 @@ public:
 
     // Draws the scene into framebuffer object `framebuffer` (0: the default one) of size
     // width × height pixels. With scene.options.samples > 1 and a multisampling context it draws
-    // into its own multisampled buffer and resolves into `framebuffer`.
+    // into its own multisampled buffer and resolves into `framebuffer`; with
+    // scene.options.resolutionScale < 1 it draws into its own smaller buffer and stretches it.
     FrameStats render(const Scene& scene, unsigned framebuffer, int width, int height);
 
     // render() into the renderer's own buffer and read it back: top row first, RGBA8888.

@@ -87,6 +87,9 @@ struct RenderOptions {
     double axisLength = 0.25;  // m, world axes; link frames use a third of it
     Eigen::Vector4f selectionColor = Eigen::Vector4f(1.0f, 0.75f, 0.1f, 1.0f);
     int samples = 4;           // multisampling; clamped to what the context offers, ≤ 1 off
+    // fraction of the width and height drawn, in (0, 1]: below 1 the picture is drawn smaller,
+    // single-sampled, and stretched to the full size (GL_LINEAR), a cheap preview on a CPU rasteriser
+    double resolutionScale = 1.0;
 };
 
 struct Scene {
