@@ -12,6 +12,7 @@
 #include <QLineF>
 #include <QMouseEvent>
 #include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QOpenGLWidget>
 #include <QPainter>
 #include <QUndoStack>
@@ -27,6 +28,8 @@ namespace marionette::editor {
 
 // The hardware path: a QOpenGLWidget filling the viewport, drawing the viewport's scene with a
 // renderer made in its own context. Mouse and keys go to the viewport underneath.
+// On a CPU rasteriser (Mesa's llvmpipe under Xvfb or without a GPU) previews are drawn at a
+// reduced resolution, as the software path's are.
 class GlView final : public QOpenGLWidget {
 public:
     explicit GlView(Viewport& viewport) : QOpenGLWidget(&viewport), m_viewport(viewport)
@@ -36,7 +39,14 @@ public:
         setFormat(render::viewportSurfaceFormat(0));
         setAttribute(Qt::WA_TransparentForMouseEvents);
         setFocusPolicy(Qt::NoFocus);
+        // a CPU rasteriser draws when the frame is composed into the window: a preview's cost
+        // is known once it is on screen
+        connect(this, &QOpenGLWidget::frameSwapped, this, [this] {
+            if (m_adaptive)
+                m_viewport.adaptPreviewScale(m_painting.nsecsElapsed() * 1e-6);
+        });
     }
+    bool cpuRasteriser() const { return m_cpuRasteriser; }
     ~GlView() override
     {
         makeCurrent();
@@ -50,19 +60,24 @@ protected:
         m_renderer = std::make_unique<render::Renderer>(render::qtGlLoader(), context());
         if (!m_renderer->ok())
             emit m_viewport.message(QStringLiteral("OpenGL renderer failed: %1").arg(QString::fromStdString(m_renderer->error())));
+        const auto* name = reinterpret_cast<const char*>(context()->functions()->glGetString(GL_RENDERER));
+        const QByteArray renderer = QByteArray(name ? name : "").toLower();
+        m_cpuRasteriser = renderer.contains("llvmpipe") || renderer.contains("softpipe") || renderer.contains("swrast");
     }
     void paintGL() override
     {
         if (!m_renderer || !m_renderer->ok())
             return;
-        QElapsedTimer timer;
-        timer.start();
+        m_painting.start();
         const qreal ratio = devicePixelRatioF();
         render::Scene frame = m_viewport.scene();
-        if (m_viewport.interactive())
+        const bool preview = m_viewport.interactive();
+        m_adaptive = preview && m_cpuRasteriser;
+        if (preview)
             frame.options.samples = 1;
+        frame.options.resolutionScale = m_adaptive ? m_viewport.m_resolutionScale : 1.0;
         m_renderer->render(frame, defaultFramebufferObject(), int(width() * ratio), int(height() * ratio));
-        m_viewport.m_lastFrameMs = timer.nsecsElapsed() * 1e-6;
+        m_viewport.frameDrawn(m_painting.nsecsElapsed() * 1e-6, frame.options.resolutionScale);
         if (m_viewport.m_options.showLinkNames) {
             QPainter painter(this);
             m_viewport.drawOverlayText(painter);
@@ -72,6 +87,9 @@ protected:
 private:
     Viewport& m_viewport;
     std::unique_ptr<render::Renderer> m_renderer;
+    bool m_cpuRasteriser = false;
+    bool m_adaptive = false;    // the frame being drawn is a preview whose resolution adapts
+    QElapsedTimer m_painting;   // since paintGL began
 };
 
 namespace {
@@ -246,6 +264,13 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent), m_cache(std::make_shared<
         m_backend = Backend::Software;
         setAttribute(Qt::WA_OpaquePaintEvent);
     }
+    // a drag whose mouse rests is drawn at full quality, the button still held
+    m_settle.setSingleShot(true);
+    m_settle.setInterval(settleMs);
+    connect(&m_settle, &QTimer::timeout, this, [this] {
+        setMoving(false);
+        requestRender();
+    });
     m_loadPoll.setInterval(30);
     connect(&m_loadPoll, &QTimer::timeout, this, [this] {
         if (!m_loadJob)
@@ -260,6 +285,11 @@ Viewport::~Viewport()
 {
     if (m_loadJob)
         m_loadJob->cancel();
+}
+
+bool Viewport::cpuRasterised() const
+{
+    return m_backend == Backend::Software || (m_glView && m_glView->cpuRasteriser());
 }
 
 void Viewport::setDocument(Document* document)
@@ -836,26 +866,55 @@ void Viewport::paintEvent(QPaintEvent*)
     }
     if (m_frameDirty || m_frame.isNull()) {
         // while dragging, trade resolution for fluid frames when the software path is slow
-        const double scale = interactive() ? m_resolutionScale : 1.0;
+        const bool preview = interactive();
+        const double scale = preview ? m_resolutionScale : 1.0;
         const int w = std::max(1, int(width() * scale));
         const int h = std::max(1, int(height() * scale));
         QElapsedTimer timer;
         timer.start();
         render::Scene frame = scene();
         // llvmpipe's multisampling costs about three frames' time: full quality when still only
-        if (interactive())
+        if (preview)
             frame.options.samples = 1;
         m_frame = m_software->render(frame, w, h);
-        m_lastFrameMs = timer.nsecsElapsed() * 1e-6;
-        if (interactive() && m_lastFrameMs > 25.0)
-            m_resolutionScale = std::max(0.5, m_resolutionScale * 0.8);
-        else if (!interactive())
-            m_resolutionScale = 1.0;
+        frameDrawn(timer.nsecsElapsed() * 1e-6, scale);
+        if (preview)
+            adaptPreviewScale(m_lastFrameMs);
         m_frameDirty = false;
     }
     painter.setRenderHint(QPainter::SmoothPixmapTransform);
     painter.drawImage(rect(), m_frame);
     drawOverlayText(painter);
+}
+
+void Viewport::frameDrawn(double frameMs, double scale)
+{
+    m_lastFrameMs = frameMs;
+    m_lastFrameScale = scale;
+}
+
+void Viewport::adaptPreviewScale(double frameMs)
+{
+    // the pixels' cost dominates: fewer while over budget, more again when well under it
+    constexpr double lowestScale = 0.5;
+    if (frameMs > m_previewBudgetMs)
+        m_resolutionScale = std::max(lowestScale, m_resolutionScale * 0.8);
+    else if (frameMs < 0.5 * m_previewBudgetMs)
+        m_resolutionScale = std::min(1.0, m_resolutionScale * 1.1);
+}
+
+void Viewport::setMoving(bool moving)
+{
+    if (moving == m_moving)
+        return;
+    m_moving = moving;
+    emit mouseMotionChanged(moving);
+}
+
+void Viewport::stopPreview()
+{
+    m_settle.stop();
+    setMoving(false);
 }
 
 void Viewport::setInteractive(bool on)
@@ -940,6 +999,11 @@ void Viewport::mousePressEvent(QMouseEvent* event)
 void Viewport::mouseMoveEvent(QMouseEvent* event)
 {
     const QPointF position = event->position();
+    if (m_state != ToolState::Idle) {
+        // previews while the mouse moves; the full-quality frame when it rests
+        m_settle.start();
+        setMoving(true);
+    }
     switch (m_state) {
     case ToolState::Idle: {
         const GizmoHandle handle = handleAt(position);
@@ -1021,6 +1085,7 @@ void Viewport::mouseMoveEvent(QMouseEvent* event)
 void Viewport::mouseReleaseEvent(QMouseEvent* event)
 {
     const bool click = (event->position() - m_pressPosition).manhattanLength() < 4;
+    stopPreview();
     if (m_state == ToolState::Panning && event->button() == Qt::RightButton && click) {
         m_camera = m_pressCamera;
         const auto hit = pickAt(event->position());
@@ -1042,6 +1107,7 @@ void Viewport::abortDrag()
 {
     if (m_state == ToolState::Dragging && m_document)
         m_document->cancelDrag(); // the session restores everything; it pushed nothing
+    stopPreview();
     m_state = ToolState::Idle;
     m_dragTask.clear();
     m_dragHandle = GizmoHandle::None;

@@ -75,6 +75,9 @@ public:
     Document* document() const { return m_document; }
 
     Backend backend() const { return m_backend; }
+    // Whether frames are drawn on the CPU: the software path, or OpenGL through Mesa's llvmpipe,
+    // softpipe or swrast (known once the first frame is drawn).
+    bool cpuRasterised() const;
     const render::Camera& camera() const { return m_camera; }
     void setCamera(const render::Camera& camera);
     void setViewPreset(const QString& name); // front, back, side, top, iso
@@ -86,10 +89,19 @@ public:
     void setConstraint(Constraint constraint) { m_constraint = constraint; }
     Constraint constraint() const { return m_constraint; }
     ToolState toolState() const { return m_state; }
-    // Frames drawn as during a drag (single-sampled; the software path lowers its resolution
+    // Frames drawn as during a drag (single-sampled; on a CPU rasteriser at a lower resolution
     // when slow) while something else moves the robot, such as playback.
     void setInteractive(bool on);
-    bool interactive() const { return m_interactive || m_state != ToolState::Idle; }
+    // Whether frames are previews now: while interactive, or while the mouse moves in a drag,
+    // orbit or pan. A mouse resting settleMs (button held or not) gets a full-quality frame.
+    bool interactive() const { return m_interactive || (m_state != ToolState::Idle && m_moving); }
+    static constexpr int settleMs = 150;
+    // Previews slower than `ms` to draw are drawn at a lower resolution next, down to half the
+    // width and height; quick ones go back up. Applies on CPU rasterisers (OSMesa, llvmpipe).
+    void setPreviewBudget(double ms) { m_previewBudgetMs = ms; }
+    double previewBudget() const { return m_previewBudgetMs; }
+    // The fraction of the width and height the last frame was drawn at (1: full resolution).
+    double lastFrameScale() const { return m_lastFrameScale; }
     int hoveredLink() const { return m_hoverLink; }
 
     GizmoMode gizmoMode() const { return m_gizmoMode; }
@@ -134,6 +146,9 @@ signals:
     void loadProgressChanged(double progress); // [0, 1]
     void meshesReady();
     void message(const QString& text);
+    // The mouse began moving in a drag, orbit or pan (true), or rested settleMs or let go
+    // (false): what changes with each move can wait for false to be shown.
+    void mouseMotionChanged(bool moving);
     // A right click without a drag at `globalPosition`, over `link` (−1: the background).
     void contextMenuRequested(const QPoint& globalPosition, int link);
 
@@ -153,6 +168,11 @@ private:
     void startLoadingMeshes();
     void finishLoadingMeshes();
     void requestRender();
+    void setMoving(bool moving);
+    void stopPreview(); // the mouse let go or stopped: the next frame at full quality
+    void frameDrawn(double frameMs, double scale); // its drawing time, the resolution drawn at
+    // after a preview on a CPU rasteriser: its time until on screen sets the next one's resolution
+    void adaptPreviewScale(double frameMs);
     void drawOverlayText(QPainter& painter) const;
     std::optional<render::PickResult> pickAt(const QPointF& position) const;
     Eigen::Vector3d pointOnDragPlane(const QPointF& position) const;
@@ -179,8 +199,13 @@ private:
     QImage m_frame;
     bool m_frameDirty = true;
     double m_lastFrameMs = 0.0;
-    double m_resolutionScale = 1.0; // software path: below 1 while dragging if frames are slow
+    double m_lastFrameScale = 1.0;
+    // CPU rasterisers: the previews' resolution, below 1 while they take longer than the budget
+    double m_resolutionScale = 1.0;
+    double m_previewBudgetMs = 25.0;
     bool m_interactive = false;
+    bool m_moving = false; // the mouse moved in a drag, orbit or pan within settleMs
+    QTimer m_settle;
 
     // tool state
     ToolState m_state = ToolState::Idle;
