@@ -37,6 +37,7 @@ private slots:
     void initTestCase();
     void opensTheSampleProject();
     void dragMovesTheHandAndKeepsTheFeet();
+    void dragPreviewRefinesWhenTheMouseRests();
     void dropReordersPriorities();
     void softLimitHoldsDuringDrag();
     void windowShowsTheRobot();
@@ -185,6 +186,91 @@ void TestEditor::dragMovesTheHandAndKeepsTheFeet()
     QVERIFY(document.configuration() == before); // exactly
     document.undoStack()->redo();
     QVERIFY(document.configuration() == after);
+}
+
+namespace {
+
+// Whether every joint's value in the joint panel is the document's, to the panel's decimals.
+bool jointPanelShows(JointPanel& panel, const Eigen::VectorXd& q, QString* why)
+{
+    QTableWidget* table = panel.table();
+    if (table->rowCount() != q.size()) {
+        *why = QStringLiteral("%1 rows for %2 joints").arg(table->rowCount()).arg(q.size());
+        return false;
+    }
+    for (int d = 0; d < q.size(); ++d) {
+        const auto* value = static_cast<QDoubleSpinBox*>(table->cellWidget(d, JointPanel::Value));
+        if (std::abs(value->value() - q[d] * panel.displayFactor(d)) > 0.051) {
+            *why = QStringLiteral("joint %1 shows %2, is %3").arg(d).arg(value->value()).arg(q[d] * panel.displayFactor(d));
+            return false;
+        }
+    }
+    return true;
+}
+
+} // namespace
+
+void TestEditor::dragPreviewRefinesWhenTheMouseRests()
+{
+    Window w;
+    QVERIFY(w.open(MainWindow::sampleProject()));
+    Document& document = w.document();
+    Viewport& viewport = w.viewport();
+    JointPanel& joints = *w.window.jointPanel();
+    QVERIFY(viewport.cpuRasterised()); // offscreen: OSMesa
+    viewport.setViewPreset(QStringLiteral("front"));
+    render::Camera camera = viewport.camera();
+    camera.target = worldOf(document, "r_hand");
+    camera.distance = 0.3;
+    viewport.setCamera(camera);
+    // every preview over budget: each drag frame lowers the resolution, down to its floor
+    viewport.setPreviewBudget(0.0);
+    const auto pixel = viewport.project(worldOf(document, "r_hand"));
+    QVERIFY(pixel);
+    const QPoint from = pixel->toPoint();
+    const int undoBefore = document.undoStack()->count();
+    QString why;
+
+    const auto moveTo = [&](QPoint at) {
+        QMouseEvent move(QEvent::MouseMove, QPointF(at), viewport.mapToGlobal(QPointF(at)), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+        QApplication::sendEvent(&viewport, &move);
+        viewport.repaint(); // the frame now, before the event loop could see the mouse rest
+    };
+    QTest::mousePress(&viewport, Qt::LeftButton, Qt::NoModifier, from);
+    QCOMPARE(viewport.toolState(), Viewport::ToolState::Dragging);
+    QVERIFY(!viewport.interactive()); // pressed, not yet moved: full quality
+    for (int i = 1; i <= 8; ++i)
+        moveTo(from + QPoint(6 * i, 0));
+    // moving: previews at half the width and height, the panels' painting held back
+    QVERIFY(viewport.interactive());
+    QCOMPARE(viewport.lastFrameScale(), 0.5);
+    QVERIFY(!joints.updatesEnabled());
+
+    // the mouse rests, the button still held: a full-quality frame, the panels shown as they are
+    QTRY_VERIFY_WITH_TIMEOUT(!viewport.interactive(), 5 * Viewport::settleMs);
+    QCOMPARE(viewport.toolState(), Viewport::ToolState::Dragging);
+    QTRY_COMPARE(viewport.lastFrameScale(), 1.0);
+    QVERIFY(joints.updatesEnabled());
+    QVERIFY2(jointPanelShows(joints, document.configuration(), &why), qPrintable(why));
+
+    // moving on: previews again, at the resolution learnt
+    const QPoint to = from + QPoint(60, -30);
+    moveTo(from + QPoint(55, -25));
+    moveTo(to);
+    QVERIFY(viewport.interactive());
+    QCOMPARE(viewport.lastFrameScale(), 0.5);
+    QVERIFY(!joints.updatesEnabled());
+    const Eigen::VectorXd q = document.configuration();
+
+    // let go: full quality at once, the panels showing where the drag ended, one undo entry
+    QTest::mouseRelease(&viewport, Qt::LeftButton, Qt::NoModifier, to);
+    QVERIFY(!viewport.interactive());
+    viewport.repaint();
+    QCOMPARE(viewport.lastFrameScale(), 1.0);
+    QVERIFY(joints.updatesEnabled());
+    QCOMPARE(document.configuration(), q);
+    QVERIFY2(jointPanelShows(joints, q, &why), qPrintable(why));
+    QCOMPARE(document.undoStack()->count(), undoBefore + 1);
 }
 
 void TestEditor::dropReordersPriorities()

@@ -100,6 +100,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_viewport(new Vi
         menu->popup(globalPosition);
     });
     connect(m_viewport, &Viewport::message, this, [this](const QString& text) { statusBar()->showMessage(text, 8000); });
+    // on a CPU rasteriser every repainted panel lengthens a drag's frame: while the mouse moves
+    // the panels take their new values but show them when it rests or lets go
+    connect(m_viewport, &Viewport::mouseMotionChanged, this, [this](bool moving) {
+        if (!m_viewport->cpuRasterised())
+            return;
+        for (QDockWidget* dock : findChildren<QDockWidget*>(QString(), Qt::FindDirectChildrenOnly))
+            if (QWidget* panel = dock->widget())
+                panel->setUpdatesEnabled(!moving);
+    });
     connect(m_viewport, &Viewport::hoveredLinkChanged, this, [this](int link) {
         m_hoverLabel->setText(link >= 0 && m_document ? QString::fromStdString(m_document->model().links[link].name) : QString());
     });
