@@ -298,7 +298,7 @@ void dragStepInTheWindow(benchmark::State& state)
         return *grab + QPointF(3.0 * k, -3.0 * k);
     };
     std::vector<double> steps;
-    double handledMs = 0.0, solveMs = 0.0, paintMs = 0.0, composeMs = 0.0, finishMs = 0.0;
+    double handledMs = 0.0, solveMs = 0.0, paintMs = 0.0, composeMs = 0.0, finishMs = 0.0, scale = 0.0;
     // the composition of the window (the viewport's frame and the other widgets) and the swap
     QElapsedTimer composing;
     QObject::connect(view, &QOpenGLWidget::aboutToCompose, [&composing] { composing.start(); });
@@ -321,13 +321,14 @@ void dragStepInTheWindow(benchmark::State& state)
         finishMs += total - swapped;
         handledMs += handled;
         paintMs += viewport.lastFrameMs();
+        scale += viewport.lastFrameScale();
         if (const auto& solve = document.lastSolve())
             solveMs += solve->timeMs;
         return total;
     };
     for (int warmUp = 0; warmUp < 5; ++warmUp)
         dragStep();
-    handledMs = solveMs = paintMs = composeMs = finishMs = 0.0;
+    handledMs = solveMs = paintMs = composeMs = finishMs = scale = 0.0;
     for (auto _ : state) {
         const auto ms = dragStep();
         if (!ms) {
@@ -352,6 +353,7 @@ void dragStepInTheWindow(benchmark::State& state)
     state.counters["solve_ms"] = solveMs / n;
     state.counters["paintGL_ms"] = paintMs / n;
     state.counters["compose_ms"] = composeMs / n;
+    state.counters["resolution_scale"] = scale / n; // of the width and height, 1 = full
     state.counters["finish_ms"] = finishMs / n;
     state.counters["rest_ms"] = (sum - handledMs - paintMs) / n;
 }
