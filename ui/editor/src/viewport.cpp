@@ -40,7 +40,7 @@ public:
         setAttribute(Qt::WA_TransparentForMouseEvents);
         setFocusPolicy(Qt::NoFocus);
         // a CPU rasteriser draws when the frame is composed into the window: a preview's cost
-        // is known once it is on screen
+        // is known once it is on screen (forcing it earlier with glFinish made the step slower)
         connect(this, &QOpenGLWidget::frameSwapped, this, [this] {
             if (m_adaptive)
                 m_viewport.adaptPreviewScale(m_painting.nsecsElapsed() * 1e-6);
@@ -895,12 +895,17 @@ void Viewport::frameDrawn(double frameMs, double scale)
 
 void Viewport::adaptPreviewScale(double frameMs)
 {
-    // the pixels' cost dominates: fewer while over budget, more again when well under it
-    constexpr double lowestScale = 0.5;
-    if (frameMs > m_previewBudgetMs)
-        m_resolutionScale = std::max(lowestScale, m_resolutionScale * 0.8);
-    else if (frameMs < 0.5 * m_previewBudgetMs)
-        m_resolutionScale = std::min(1.0, m_resolutionScale * 1.1);
+    // a level down while over budget, up again when comfortably under it; three levels only, as
+    // each change of size reallocates the renderer's buffers
+    constexpr double levels[] = {1.0, 0.75, 0.5};
+    std::size_t level = 0;
+    while (level + 1 < std::size(levels) && levels[level] > m_resolutionScale + 1e-9)
+        ++level;
+    if (frameMs > m_previewBudgetMs && level + 1 < std::size(levels))
+        ++level;
+    else if (frameMs < 0.6 * m_previewBudgetMs && level > 0)
+        --level;
+    m_resolutionScale = levels[level];
 }
 
 void Viewport::setMoving(bool moving)

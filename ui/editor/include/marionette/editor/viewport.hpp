@@ -96,7 +96,8 @@ public:
     // orbit or pan. A mouse resting settleMs (button held or not) gets a full-quality frame.
     bool interactive() const { return m_interactive || (m_state != ToolState::Idle && m_moving); }
     static constexpr int settleMs = 150;
-    // Previews slower than `ms` to draw are drawn at a lower resolution next, down to half the
+    // Previews slower than `ms` to draw (with OpenGL: from paintGL to the swap, the window's
+    // composition included) are drawn at a lower resolution next, in steps down to half the
     // width and height; quick ones go back up. Applies on CPU rasterisers (OSMesa, llvmpipe).
     void setPreviewBudget(double ms) { m_previewBudgetMs = ms; }
     double previewBudget() const { return m_previewBudgetMs; }
@@ -202,7 +203,7 @@ private:
     double m_lastFrameScale = 1.0;
     // CPU rasterisers: the previews' resolution, below 1 while they take longer than the budget
     double m_resolutionScale = 1.0;
-    double m_previewBudgetMs = 25.0;
+    double m_previewBudgetMs = 35.0; // a step within 50 ms leaves the solve and the panels 15
     bool m_interactive = false;
     bool m_moving = false; // the mouse moved in a drag, orbit or pan within settleMs
     QTimer m_settle;
