@@ -11,7 +11,8 @@
 // dragStepInTheWindow is the whole path a user waits for: the editor's window at its default
 // size with the sample open, the mouse pressed on the robot's right hand, then each step a mouse
 // move posted to the viewport and the time until its frame is on screen (frameSwapped, then
-// glFinish). Its counters split a step: the move's handling (handled_ms: solve_ms of it the
+// glFinish), at the default size and in a 2400×1350 window (on a screen that holds it). Its
+// counters split a step: the move's handling (handled_ms: solve_ms of it the
 // solve, the rest the document's listeners), paintGL_ms, and rest_ms: the other widgets
 // repainting, compose_ms (the window's composition and the swap) and finish_ms (glFinish after).
 
@@ -233,7 +234,8 @@ void postMouse(Viewport& viewport, QEvent::Type type, const QPointF& position, Q
     QApplication::postEvent(&viewport, new QMouseEvent(type, position, viewport.mapToGlobal(position), button, buttons, Qt::NoModifier));
 }
 
-void dragStepInTheWindow(benchmark::State& state)
+// size: the window's; empty for its default size
+void dragStepInTheWindow(benchmark::State& state, QSize size)
 {
     if (QGuiApplication::platformName() == QLatin1String("offscreen")) {
         state.SkipWithError("no OpenGL on the offscreen platform: run under xvfb-run -a -s \"-screen 0 1400x900x24\" "
@@ -251,6 +253,8 @@ void dragStepInTheWindow(benchmark::State& state)
                                            .arg(QGuiApplication::platformName())));
         return;
     }
+    if (!size.isEmpty())
+        window.resize(size);
     window.show();
     if (!processUntil([&] { return window.windowHandle() && window.windowHandle()->isExposed(); }, 10000)) {
         state.SkipWithError("the editor's window was not shown within 10 s");
@@ -261,6 +265,11 @@ void dragStepInTheWindow(benchmark::State& state)
         return;
     }
     viewport.waitForMeshes();
+    if (!size.isEmpty() && window.size() != size) {
+        state.SkipWithError(qPrintable(QStringLiteral("the window is %1×%2, not %3×%4: the screen is too small (xvfb-run -s \"-screen 0 2560x1440x24\")")
+                                           .arg(window.width()).arg(window.height()).arg(size.width()).arg(size.height())));
+        return;
+    }
     auto* view = viewport.findChild<QOpenGLWidget*>();
     if (!view || !processUntil([&] { return view->isValid() && viewport.lastFrameMs() > 0.0; }, 10000)) {
         state.SkipWithError("the viewport's QOpenGLWidget drew no frame within 10 s");
@@ -369,7 +378,9 @@ BENCHMARK(solveAndSoftwareRedraw960x540)->Unit(benchmark::kMillisecond)->MinTime
 BENCHMARK(solveOnly)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(solveAndHardwareRedraw960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(hardwareRedrawOnly960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(dragStepInTheWindow)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(60);
+BENCHMARK_CAPTURE(dragStepInTheWindow, defaultSize, QSize())->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(60);
+// a large window on a large screen, where the viewport's pixels outweigh the rest of the frame
+BENCHMARK_CAPTURE(dragStepInTheWindow, 2400x1350, QSize(2400, 1350))->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(60);
 
 int main(int argc, char** argv)
 {
