@@ -223,7 +223,7 @@ void TestEditor::dragPreviewRefinesWhenTheMouseRests()
     camera.target = worldOf(document, "r_hand");
     camera.distance = 0.3;
     viewport.setCamera(camera);
-    // every preview over budget: each drag frame lowers the resolution, down to its floor
+    // every preview over budget: the drag's frames lower the resolution while that is quicker
     viewport.setPreviewBudget(0.0);
     const auto pixel = viewport.project(worldOf(document, "r_hand"));
     QVERIFY(pixel);
@@ -241,9 +241,9 @@ void TestEditor::dragPreviewRefinesWhenTheMouseRests()
     QVERIFY(!viewport.interactive()); // pressed, not yet moved: full quality
     for (int i = 1; i <= 8; ++i)
         moveTo(from + QPoint(6 * i, 0));
-    // moving: previews at half the width and height, the panels' painting held back
+    // moving: previews at a lower resolution, the panels' painting held back
     QVERIFY(viewport.interactive());
-    QCOMPARE(viewport.lastFrameScale(), 0.5);
+    QVERIFY2(viewport.lastFrameScale() < 1.0, qPrintable(QString::number(viewport.lastFrameScale())));
     QVERIFY(!joints.updatesEnabled());
 
     // the mouse rests, the button still held: a full-quality frame, the panels shown as they are
@@ -258,7 +258,7 @@ void TestEditor::dragPreviewRefinesWhenTheMouseRests()
     moveTo(from + QPoint(55, -25));
     moveTo(to);
     QVERIFY(viewport.interactive());
-    QCOMPARE(viewport.lastFrameScale(), 0.5);
+    QVERIFY2(viewport.lastFrameScale() < 1.0, qPrintable(QString::number(viewport.lastFrameScale())));
     QVERIFY(!joints.updatesEnabled());
     const Eigen::VectorXd q = document.configuration();
 

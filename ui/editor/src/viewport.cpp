@@ -895,16 +895,23 @@ void Viewport::frameDrawn(double frameMs, double scale)
 
 void Viewport::adaptPreviewScale(double frameMs)
 {
-    // a level down while over budget, up again when comfortably under it; three levels only, as
-    // each change of size reallocates the renderer's buffers
+    // three levels (each change of size reallocates the renderer's buffers), each with its
+    // frames' time as measured there; a frame's fixed costs (with OpenGL the window's
+    // composition and the swap) do not shrink with the resolution, so a lower one is kept only
+    // while it is measured to pay
     constexpr double levels[] = {1.0, 0.75, 0.5};
+    constexpr std::size_t lowest = std::size(levels) - 1;
     std::size_t level = 0;
-    while (level + 1 < std::size(levels) && levels[level] > m_resolutionScale + 1e-9)
+    while (level < lowest && levels[level] > m_resolutionScale + 1e-9)
         ++level;
-    if (frameMs > m_previewBudgetMs && level + 1 < std::size(levels))
-        ++level;
-    else if (frameMs < 0.6 * m_previewBudgetMs && level > 0)
-        --level;
+    double& measured = m_previewLevelMs[level];
+    measured = measured > 0.0 ? 0.7 * measured + 0.3 * frameMs : frameMs;
+    const double below = level < lowest ? m_previewLevelMs[level + 1] : 0.0;
+    const double above = level > 0 ? m_previewLevelMs[level - 1] : 0.0;
+    if (measured > m_previewBudgetMs && level < lowest && (below == 0.0 || below < 0.85 * measured))
+        ++level; // over budget, and the next level down is untried or measured cheaper
+    else if (level > 0 && (measured < 0.6 * m_previewBudgetMs || above < 1.15 * measured))
+        --level; // comfortably within budget, or the resolution given up bought little
     m_resolutionScale = levels[level];
 }
 
@@ -933,6 +940,7 @@ void Viewport::setInteractive(bool on)
 void Viewport::resizeEvent(QResizeEvent* event)
 {
     QWidget::resizeEvent(event);
+    m_previewLevelMs.fill(0.0); // another size, other costs
     requestRender();
 }
 

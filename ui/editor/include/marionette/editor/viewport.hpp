@@ -20,6 +20,7 @@
 #include <QTimer>
 #include <QWidget>
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -98,7 +99,8 @@ public:
     static constexpr int settleMs = 150;
     // Previews slower than `ms` to draw (with OpenGL: from paintGL to the swap, the window's
     // composition included) are drawn at a lower resolution next, in steps down to half the
-    // width and height; quick ones go back up. Applies on CPU rasterisers (OSMesa, llvmpipe).
+    // width and height, as long as the lower resolution is measured to be quicker; quick ones
+    // go back up. Applies on CPU rasterisers (OSMesa, llvmpipe).
     void setPreviewBudget(double ms) { m_previewBudgetMs = ms; }
     double previewBudget() const { return m_previewBudgetMs; }
     // The fraction of the width and height the last frame was drawn at (1: full resolution).
@@ -203,6 +205,7 @@ private:
     double m_lastFrameScale = 1.0;
     // CPU rasterisers: the previews' resolution, below 1 while they take longer than the budget
     double m_resolutionScale = 1.0;
+    std::array<double, 3> m_previewLevelMs{}; // previews' time at each resolution level; 0 untried
     double m_previewBudgetMs = 35.0; // a step within 50 ms leaves the solve and the panels 15
     bool m_interactive = false;
     bool m_moving = false; // the mouse moved in a drag, orbit or pan within settleMs
