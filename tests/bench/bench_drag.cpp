@@ -12,9 +12,10 @@
 // size with the sample open, the mouse pressed on the robot's right hand, then each step a mouse
 // move posted to the viewport and the time until its frame is on screen (frameSwapped, then
 // glFinish), at the default size and in a 2400×1350 window (on a screen that holds it). Its
-// counters split a step: the move's handling (handled_ms: solve_ms of it the
-// solve, the rest the document's listeners), paintGL_ms, and rest_ms: the other widgets
-// repainting, compose_ms (the window's composition and the swap) and finish_ms (glFinish after).
+// counters split a step: handled_ms, the move's handling (the solve, solve_ms, and the
+// document's listeners); paintGL_ms; rest_ms, the remainder: the other widgets repainting,
+// compose_ms (the window's composition and the swap) and finish_ms (the glFinish after);
+// resolution_scale, the previews' mean fraction of the full width and height.
 
 #include <marionette/editor/document.hpp>
 #include <marionette/editor/mainwindow.hpp>
@@ -379,7 +380,7 @@ BENCHMARK(solveOnly)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(solveAndHardwareRedraw960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(hardwareRedrawOnly960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(dragStepInTheWindow, defaultSize, QSize())->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(60);
-// a large window on a large screen, where the viewport's pixels outweigh the rest of the frame
+// a large window on a large screen: more of the viewport's pixels, and more window to compose
 BENCHMARK_CAPTURE(dragStepInTheWindow, 2400x1350, QSize(2400, 1350))->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(60);
 
 int main(int argc, char** argv)
