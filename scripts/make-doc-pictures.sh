@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the pictures of the guides from the project itself: marionette-cli renders and a
-# screenshot of the editor, all headless (QT_QPA_PLATFORM=offscreen, OSMesa), no display needed.
+# screenshot of the editor, headless (QT_QPA_PLATFORM=offscreen, OSMesa), and the walk through
+# the editor's real window under Xvfb (scripts/walkthrough.sh); no display needed.
 #
 #   bash scripts/make-doc-pictures.sh [OUT_DIR]
 #
@@ -52,7 +53,14 @@ render kid-kick resources/projects/kid_kick.marionette --clip kick --frames 114:
 # the Robot setup dialog on the bundled humanoid fresh from its URDF
 "$editor" --screenshot "$out_dir/robot-setup.png" --robot-setup robots/kid/kid.urdf >/dev/null
 
-for picture in kid-iso kid-front kid-pose arm7 rhomboid kid-kick editor robot-setup; do
+# a new animator's first steps in the real window (Xvfb, software GL): scripts/walkthrough.sh
+MARIONETTE_BUILD_DIR="$build_dir" bash "$source_dir/scripts/walkthrough.sh" "$scratch/walk" >/dev/null
+cp "$scratch/walk/02-drag.png" "$out_dir/walk-drag.png"
+cp "$scratch/walk/03-key.png" "$out_dir/walk-key.png"
+cp "$scratch/walk/05-check.png" "$out_dir/walk-check.png"
+cp "$scratch/walk/06-export-dialog.png" "$out_dir/walk-export.png"
+
+for picture in kid-iso kid-front kid-pose arm7 rhomboid kid-kick editor robot-setup walk-drag walk-key walk-check walk-export; do
   file="$out_dir/$picture.png"
   [ -s "$file" ] || { echo "make-doc-pictures: $file was not written" >&2; exit 1; }
   echo "$file $(stat -c %s "$file")"

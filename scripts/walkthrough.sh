@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A new animator's walk through the editor in a real X window (Xvfb, software GL), driven with
 # xdotool: open the sample, drag the right hand, key it, play, check, export, save, reopen. A
-# screenshot after each step goes to OUT_DIR (NN-step.png), to look at.
+# screenshot of the window after each step goes to OUT_DIR (NN-step.png), to look at; the user
+# guide's walk-*.png pictures are four of them (scripts/make-doc-pictures.sh).
 #
 #   bash scripts/walkthrough.sh OUT_DIR
 #
@@ -32,18 +33,20 @@ export QT_QPA_PLATFORM=xcb HOME="$scratch" XDG_CONFIG_HOME="$scratch/config" XDG
 export XDG_CACHE_HOME="$scratch/cache" XDG_RUNTIME_DIR="$scratch/runtime"
 mkdir -p "$XDG_RUNTIME_DIR" "$HOME/Documents" && chmod 700 "$XDG_RUNTIME_DIR"
 step=0
-shot() { # NAME: the whole screen after a step
+shot() { # NAME [SECONDS]: the editor's window after a step, once SECONDS (default 1) have passed
   step=$((step + 1))
   sleep "${2:-1}"
-  import -window root "$out_dir/$(printf '%02d' $step)-$1.png"
+  # the editor's window (and its dialogs, which open over it), cut out of the screen
+  import -window root -crop "${WIDTH}x${HEIGHT}+${X}+${Y}" +repage "$out_dir/$(printf '%02d' $step)-$1.png"
   echo "walkthrough: $(printf '%02d' $step)-$1.png"
 }
 start() { # FILE: the editor on FILE, until its window is there
   "$editor" "$1" > "$scratch/editor.log" 2>&1 &
   editor_pid=$!
-  window=$(xdotool search --sync --onlyvisible --name "Marionette" | head -n 1)
+  window=$(timeout 60 xdotool search --sync --onlyvisible --name "Marionette" | head -n 1)
+  [ -n "$window" ] || { echo "walkthrough: the editor showed no window within 60 s:" >&2; cat "$scratch/editor.log" >&2; exit 1; }
   xdotool windowactivate --sync "$window" 2> /dev/null || xdotool windowfocus --sync "$window"
-  sleep 4 # meshes and the first feasibility check
+  sleep 8 # meshes (read in the background: a press before they are in orbits the view) and the first check
 }
 keys() { xdotool key --clearmodifiers "$@"; } # to the focused window, as a keyboard does
 # without a window manager a closed dialog hands the focus back to no one: give it to the editor
@@ -52,16 +55,20 @@ focus_editor() { xdotool windowfocus --sync "$window" 2> /dev/null || true; slee
 # 1. open the sample
 start "$source_dir/resources/projects/kid_wave.marionette"
 eval "$(xdotool getwindowgeometry --shell "$window")" # X, Y, WIDTH, HEIGHT
+# the front view (1), so that the hand is where the drag below presses
+xdotool mousemove "$((X + 620))" "$((Y + 120))"
+keys 1
 shot open
 
-# 2. drag the right hand up and out, in a few steps as a hand would (where the default camera of
-# the default window shows it; the picture tells whether the drag took)
-hand_x=$((X + 695)) hand_y=$((Y + 343))
-xdotool mousemove "$hand_x" "$hand_y" sleep 0.3 mousedown 1
+# 2. drag the right hand up and out, in a few steps as a hand would (where the front view of the
+# default window shows it; the picture tells whether the drag took)
+hand_x=$((X + 548)) hand_y=$((Y + 262))
+# the lower arm, just above the fist; one xdotool run, a step every 0.15 s as a hand moves
+moves=()
 for i in 1 2 3 4 5 6 7 8; do
-  xdotool mousemove "$((hand_x + 6 * i))" "$((hand_y - 8 * i))" sleep 0.05
+  moves+=(mousemove "$((hand_x + 6 * i))" "$((hand_y - 8 * i))" sleep 0.15)
 done
-xdotool mouseup 1
+xdotool mousemove "$hand_x" "$hand_y" sleep 0.3 mousedown 1 sleep 0.2 "${moves[@]}" sleep 0.3 mouseup 1
 shot drag
 
 # 3. key it at the current time, move on half a second and key again

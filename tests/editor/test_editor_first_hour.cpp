@@ -63,6 +63,7 @@ private slots:
     void typedJointValueCanLockTheJoint();
     void typedJointValueOnAKeyStaysOnThatKey();
     void dragMovesTheNearerChainNotTheHead();
+    void pressOnTheHandDragsIt();
 };
 
 namespace {
@@ -583,6 +584,10 @@ void TestEditorFirstHour::typedJointValueSurvivesTheNextDrag()
     // the value became the rest target, visibly, and is authored (saved with the project)
     QVERIFY(std::abs(degrees(document.restTarget(yaw)) - 30.0) < 0.05);
     QCOMPARE(panel.table()->item(yaw, JointPanel::Rest)->text(), QStringLiteral("30.0 °"));
+    // and readable: the column is as wide as the widest rest target (−85.9 °), not cut to "…"
+    const QFontMetrics metrics(panel.table()->font());
+    QVERIFY2(panel.table()->columnWidth(JointPanel::Rest) >= metrics.horizontalAdvance(QStringLiteral("-85.9 °")),
+             qPrintable(QString::number(panel.table()->columnWidth(JointPanel::Rest))));
     const Task* posture = nullptr;
     for (const Task& task : document.authoredStack().tasks)
         if (task.kind == TaskKind::Posture)
@@ -714,6 +719,39 @@ void TestEditorFirstHour::dragMovesTheNearerChainNotTheHead()
     for (const TaskReport& report : document.lastSolve()->tasks)
         if (report.id == "r_hand")
             QVERIFY2(report.residual < 0.005, qPrintable(QString::number(report.residual)));
+    // the balance level, still inside its region, says so rather than "rank 0 of 2", and no alarm
+    Window::settle();
+    TaskTree& tree = *w.window.taskPanel()->tree();
+    QTreeWidgetItem* balance = nullptr;
+    for (int i = 0; i < tree.topLevelItemCount(); ++i)
+        if (tree.topLevelItem(i)->text(0).startsWith(QStringLiteral("Level 2")))
+            balance = tree.topLevelItem(i);
+    QVERIFY(balance);
+    QVERIFY2(balance->text(0).contains(QStringLiteral("inside its region")), qPrintable(balance->text(0)));
+    QCOMPARE(balance->foreground(0).color(), tree.palette().color(QPalette::Text));
+}
+
+void TestEditorFirstHour::pressOnTheHandDragsIt()
+{
+    // a press on the sample's right hand from the default camera, and a drag up and out, moves
+    // the hand (one undo entry, named after it): the walk through the editor does the same
+    Window w;
+    QVERIFY(w.opened);
+    Document& document = w.document();
+    Viewport& viewport = *w.window.viewport();
+    const Task* hand = document.stack().find("r_hand");
+    QVERIFY(hand);
+    const auto pixel = viewport.project(document.linkInWorld(hand->link) * hand->pointInLink);
+    QVERIFY(pixel);
+    const Eigen::Vector3d before = document.linkInWorld(hand->link) * hand->pointInLink;
+    const QPoint from = pixel->toPoint();
+    QTest::mousePress(&viewport, Qt::LeftButton, Qt::NoModifier, from);
+    for (int step = 1; step <= 6; ++step)
+        QTest::mouseMove(&viewport, from + QPoint(4 * step, -5 * step));
+    QTest::mouseRelease(&viewport, Qt::LeftButton, Qt::NoModifier, from + QPoint(24, -30));
+    QVERIFY2(document.undoStack()->undoText().contains(QStringLiteral("r_hand")), qPrintable(document.undoStack()->undoText()));
+    const Eigen::Vector3d after = document.linkInWorld(hand->link) * hand->pointInLink;
+    QVERIFY2((after - before).norm() > 0.01, qPrintable(QString::number((after - before).norm())));
 }
 
 QTEST_MAIN(TestEditorFirstHour)

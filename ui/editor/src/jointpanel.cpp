@@ -8,6 +8,7 @@
 #include <QDoubleSpinBox>
 #include <QDropEvent>
 #include <QFont>
+#include <QFontMetrics>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -169,10 +170,19 @@ void JointPanel::rebuild()
         });
         m_table->setCellWidget(d, Weight, weight);
     }
-    m_table->resizeColumnsToContents();
     m_updating = false;
     refreshLimits();
     refreshValues();
+    // the rest targets' column as wide as the widest value a rest target can take
+    m_table->resizeColumnsToContents();
+    int widest = m_table->columnWidth(Rest);
+    const QFontMetrics metrics(m_table->font());
+    for (int d = 0; d < model.dofCount(); ++d) {
+        const auto* value = static_cast<QDoubleSpinBox*>(m_table->cellWidget(d, Value));
+        for (const double bound : {value->minimum(), value->maximum()})
+            widest = std::max(widest, metrics.horizontalAdvance(QString::number(bound, 'f', value->decimals()) + value->suffix()) + 12);
+    }
+    m_table->setColumnWidth(Rest, widest);
 }
 
 void JointPanel::refreshValues()

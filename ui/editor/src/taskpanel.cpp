@@ -214,6 +214,17 @@ void TaskTree::updateRows()
         group->setToolTip(0, QString());
         if (const auto report = reports.find(level); report != reports.end() && !empty) {
             const LevelReport& levelReport = *report->second;
+            // a balance inside its region asks nothing: its rank is 0 by design, not a defect
+            bool regions = true;
+            for (const Task& task : document.stack().tasks)
+                if (task.enabled && task.level == level && task.kind != TaskKind::LoopClosure)
+                    regions = regions && !task.region.empty();
+            if (regions && levelReport.rank == 0 && level != LoopLevel) {
+                group->setText(0, text + tr(" · inside its region"));
+                group->setToolTip(0, tr("The centre of mass is inside the region its task allows, so the task leaves the body free; "
+                                        "near the region's edge it holds the centre of mass again."));
+                continue;
+            }
             text += tr(" · rank %1 of %2").arg(levelReport.rank).arg(levelReport.rows);
             // a rank below the rows is news only where it keeps a task of the level from its target
             if (level != LoopLevel && defectMatters(levelReport, *document.lastSolve(), document.stack())) {
