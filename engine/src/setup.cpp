@@ -355,11 +355,11 @@ std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> points)
     return hull;
 }
 
-// Joint weights (the thesis's W: a heavier joint moves less) that make the body move as an
-// animator expects when a hand or the head is dragged: the nearer chain first. A joint d movable
-// joints away from the nearest hand, tool or head weighs 2^d, at most 16: on the bundled
-// humanoid the elbow 1, the shoulder 2 and 4, the hip yaw 4 (the trunk is two joints below the
-// head), the rest of the legs 8 and 16, so that a hand drag bends the arm before it turns the
+// How firmly the rest pose holds each joint, so that the body moves as an animator expects when a
+// hand or the head is dragged: the nearer chain first. A joint d movable joints away from the
+// nearest hand, tool or head weighs 2^d / 16, at least 1/16 and at most 1: on the bundled humanoid
+// the elbow 1/16, the shoulder 1/8 and 1/4, the hip yaw 1/4 (the trunk is two joints below the
+// head), the rest of the legs 1/2 and 1, so that a hand drag bends the arm before it turns the
 // trunk, and the legs last. Empty (all 1) when the robot has no such links.
 Eigen::VectorXd nearerChainFirst(const Model& model, const RobotRoles& roles)
 {
@@ -396,45 +396,9 @@ Eigen::VectorXd nearerChainFirst(const Model& model, const RobotRoles& roles)
     for (int dof = 0; dof < model.dofCount(); ++dof) {
         const Joint& joint = model.joints[model.dofJoints[dof]];
         const int d = std::min(distance[joint.parentLink], distance[joint.childLink]);
-        weights[dof] = d >= unreached ? 16.0 : std::min(16.0, std::ldexp(1.0, d));
+        weights[dof] = d >= unreached ? 1.0 : std::min(1.0, std::ldexp(1.0, d) / 16.0);
     }
     return weights;
-}
-
-// A convex counter-clockwise polygon with each edge moved inward by `margin` (m); empty when
-// nothing is left.
-std::vector<Eigen::Vector2d> insetPolygon(const std::vector<Eigen::Vector2d>& polygon, double margin)
-{
-    const std::size_t n = polygon.size();
-    std::vector<Eigen::Vector2d> inset;
-    if (n < 3)
-        return inset;
-    // each edge as a line n·x = c with n its inward normal, moved inward by the margin
-    std::vector<Eigen::Vector2d> normals(n);
-    std::vector<double> offsets(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector2d edge = polygon[(i + 1) % n] - polygon[i];
-        if (edge.norm() < 1e-12)
-            return {};
-        normals[i] = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
-        offsets[i] = normals[i].dot(polygon[i]) + margin;
-    }
-    // the corners: where consecutive moved edges meet
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t j = (i + 1) % n;
-        Eigen::Matrix2d lines;
-        lines.row(0) = normals[i].transpose();
-        lines.row(1) = normals[j].transpose();
-        if (std::abs(lines.determinant()) < 1e-12)
-            continue; // collinear edges: the corner between them is not one
-        inset.push_back(lines.inverse() * Eigen::Vector2d(offsets[i], offsets[j]));
-    }
-    // a margin wider than the polygon turns corners inside out: then nothing is left
-    for (std::size_t i = 0; i < inset.size(); ++i)
-        for (std::size_t k = 0; k < n; ++k)
-            if (normals[k].dot(inset[i]) < offsets[k] - 1e-9)
-                return {};
-    return inset;
 }
 
 // Area centroid of a convex polygon; the mean of its points when it has no area.
@@ -849,15 +813,6 @@ RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::
             const Eigen::Vector3d comWorld = rootInWorld * centerOfMass(model, data, 0);
             const Eigen::Vector2d middle = centroid(setup.supportPolygon);
             com.targetPosition = worldInBase * Eigen::Vector3d(middle.x(), middle.y(), comWorld.z());
-            // balance is an inequality: anywhere over the support polygon, kept clear of its edge
-            // (twice the feasibility check's default margin), so that a drag moves the nearer
-            // joints and the balance asks for the rest of the body only near the edge
-            constexpr double balanceMargin = 0.02; // m
-            com.region = insetPolygon(setup.supportPolygon, balanceMargin);
-            for (Eigen::Vector2d& corner : com.region)
-                corner -= middle;
-            if (!validRegion(com))
-                com.region.clear(); // a support too small for the margin: over the centroid exactly
             stack.tasks.push_back(com);
         } else {
             setup.warnings.push_back(Warning{model.sourcePath, "", "the robot has no mass: no centre-of-mass task"});
@@ -894,13 +849,13 @@ RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::
     rest.level = level;
     rest.weight = 0.1;
     rest.restPose = setup.restPose;
+    if (legged)
+        rest.restWeights = nearerChainFirst(model, roles);
     stack.tasks.push_back(rest);
     if (legged && roles.feet.size() >= 2) {
         // the pinned feet must stay where they are: a tight tolerance on every level
         setup.stack.options.tolerance = 1e-7;
     }
-    if (legged)
-        setup.stack.options.jointWeights = nearerChainFirst(model, roles);
     return setup;
 }
 

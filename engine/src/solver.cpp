@@ -67,8 +67,6 @@ namespace {
 
 constexpr double kBaseDamping = 1e-10;      // λ₀ of the level pseudoinverses (units of σ²)
 constexpr double kNullspaceDamping = 1e-10; // ε of the nullspace projectors (eq. 5.10)
-// steps of the stalled level an escape trial takes from its nudge before it is judged
-constexpr int kEscapeSteps = 4;
 // m: a centre of mass deeper than this inside its task's region leaves the levels below free;
 // nearer the edge the task holds it where it is, so that it does not chatter across the edge
 constexpr double kRegionBand = 0.002;
@@ -168,6 +166,8 @@ std::optional<Error> validate(const Model& model, const Task& task)
             return taskError(task, "rest pose has " + std::to_string(task.restPose.size()) + " values, the robot " + std::to_string(n) + " degrees of freedom");
         if (!task.restPose.allFinite())
             return taskError(task, "rest pose is not finite");
+        if (task.restWeights.size() && (task.restWeights.size() != n || !task.restWeights.allFinite() || (task.restWeights.array() <= 0.0).any()))
+            return taskError(task, "rest weights need one finite positive value per degree of freedom");
         break;
     case TaskKind::LoopClosure:
         if (auto error = needLink(task.link, "first"))
@@ -187,7 +187,7 @@ struct Solver::Workspace {
     explicit Workspace(const Model& model) : kin(model), n(model.dofCount())
     {
         autoLoops = loopClosureTasks(model, Eigen::VectorXd::Zero(n));
-        for (auto* v : {&q, &qTrial, &dq, &dqRestore, &d, &x, &xh, &v, &scaleBase, &scaleCur, &lower, &upper, &nudge, &nudged, &limitNudge, &fixedNudge, &postureScale})
+        for (auto* v : {&q, &qTrial, &dq, &dqRestore, &d, &x, &xh, &v, &scaleBase, &scaleCur, &lower, &upper})
             v->resize(n);
     }
 
@@ -285,8 +285,6 @@ struct Solver::Workspace {
     Eigen::MatrixXd jraw, js;
     Eigen::VectorXd e;
     Eigen::VectorXd q, qTrial, dq, dqRestore, d, x, xh, v, scaleBase, scaleCur, lower, upper;
-    Eigen::VectorXd nudge, nudged, limitNudge, fixedNudge; // escape: the trial directions, and where one led
-    Eigen::VectorXd postureScale; // √W per degree of freedom: a rest pose holds a heavier joint closer
     // the time budget: no costly pass starts that would not end before the deadline
     bool timed = false;
     std::chrono::steady_clock::time_point deadline;
@@ -334,8 +332,9 @@ void Solver::Workspace::evaluate(const Model& model, const Eigen::VectorXd& conf
         item.free = !item.task->region.empty() && depth > kRegionBand;
         item.residual = segment.norm();
         segment *= item.sqrtWeight;
-        if (item.task->kind == TaskKind::Posture)
-            segment.array() *= postureScale.array();
+        if (item.task->kind == TaskKind::Posture && item.task->restWeights.size() == n)
+            for (int r = 0; r < n; ++r)
+                segment[r] *= std::sqrt(item.task->restWeights[r]); // Σ wᵢ (qᵢ − restᵢ)²
     }
     for (int g = 0; g <= lastGroup; ++g)
         groups[g].residual = e.segment(groups[g].row0, groups[g].rows).norm();
@@ -356,8 +355,9 @@ void Solver::Workspace::jacobians(const Model& model, int lastGroup)
         }
         taskJacobian(model, kin, *item.task, block);
         block *= item.sqrtWeight;
-        if (item.task->kind == TaskKind::Posture)
-            block = postureScale.asDiagonal() * block;
+        if (item.task->kind == TaskKind::Posture && item.task->restWeights.size() == n)
+            for (int r = 0; r < n; ++r)
+                block.row(r) *= std::sqrt(item.task->restWeights[r]);
     }
     jacobiansValid = std::max(jacobiansValid, lastGroup);
 }
@@ -379,7 +379,7 @@ bool Solver::Workspace::levelHasError(int k, double tolerance) const
 }
 
 // Whether level k's J N, at its last step, has fewer independent directions than both its rows
-// and the joints the levels above leave free, counting a direction the damping hides as lost.
+// and the joints the levels above leave free.
 bool Solver::Workspace::rankDeficient(int k) const
 {
     int free = 0;
@@ -387,42 +387,20 @@ bool Solver::Workspace::rankDeficient(int k) const
         free += scaleBase[i] != 0.0 ? 1 : 0;
     for (int j = 0; j < k; ++j)
         free -= groups[j].rank;
-    // a direction with σ² below the damping counts half or less in the damped projector's trace:
-    // a stretched limb's lost direction is seen as lost even when σ is not quite zero
-    const int full = std::min(groups[k].rows, free);
-    return groups[k].rank < full || groups[k].trace < full - 0.5;
+    return groups[k].rank < std::min(groups[k].rows, free);
 }
 
 // Escape from a singular stall of level k: the fixed direction s (sᵢ = cos(1 + 2.3 i)) projected
 // into the nullspace of the levels above (N³, eq. 5.9) and off the directions level k sees
-// (σ² > λ₀), scaled to 0.05 rad (or m) at most, tried both ways, after the joints the last step
-// clamped onto a limit, bent 0.05 rad into their range. Each nudge is restored onto the levels above and followed by one step
-// of level k from there (halved up to four times); the first that leaves no level above worse and
-// lowers level k by more than a relative 1e-9 is kept. Needs levelStep(k) at the current q.
+// (σ² > λ₀), scaled to 0.05 rad (or m) at most, tried both ways; each trial is restored onto the
+// levels above and kept when none of them is worse and level k falls by more than a relative
+// 1e-9. Needs levelStep(k) at the current q.
 bool Solver::Workspace::escape(const Model& model, int k, int lastGroup)
 {
     Group& g = groups[k];
     const int m = g.row0;
-    // a stretched leg or arm stalls with its knee or elbow on the limit its first-order step
-    // pushes it into: the joints the level's last step put on a limit, bent 0.05 rad (or m) into
-    // their range at once
-    bool onLimit = false;
-    for (int i = 0; i < n; ++i) {
-        limitNudge[i] = 0.0;
-        if (scaleBase[i] == 0.0 || scaleCur[i] != 0.0)
-            continue;
-        const double room = std::min(0.05, upper[i] - lower[i]);
-        if (q[i] <= lower[i] + 1e-12)
-            limitNudge[i] = room;
-        else if (q[i] >= upper[i] - 1e-12)
-            limitNudge[i] = -room;
-        onLimit = onLimit || limitNudge[i] != 0.0;
-    }
-    // every joint that is not locked, those the last step clamped onto a limit too: a stretched
-    // leg or arm stalls with its knee or elbow on the limit the first-order step pushes it into,
-    // and only a nudge into the range bends it
     for (int i = 0; i < n; ++i)
-        v[i] = scaleBase[i] != 0.0 ? std::cos(1.0 + 2.3 * i) : 0.0;
+        v[i] = scaleCur[i] != 0.0 ? std::cos(1.0 + 2.3 * i) : 0.0;
     const auto c = js.topRows(m);
     if (m > 0)
         for (int power = 0; power < 3; ++power) {
@@ -446,60 +424,25 @@ bool Solver::Workspace::escape(const Model& model, int k, int lastGroup)
             if (sv[i] * sv[i] > kBaseDamping)
                 v -= g.svd.matrixV().col(i) * g.svd.matrixV().col(i).dot(v);
     }
-    fixedNudge = scaleBase.cwiseProduct(v);
-    const double size = fixedNudge.lpNorm<Eigen::Infinity>();
+    x = scaleCur.cwiseProduct(v);
+    const double size = x.lpNorm<Eigen::Infinity>();
+    if (!(size > 1e-12))
+        return false;
+    x *= 0.05 / size;
     const double before = g.residual;
     double best = before * (1.0 - 1e-9);
     bool found = false;
-    // a trial: the nudge, restored onto the levels above; then, where the level's first-order
-    // model sees again, a few steps of the level itself from there, each halved until it lowers
-    // the level and restored too; kept when it ends below where the stall left the level
-    auto trial = [&] {
-        qTrial = q + nudge;
+    for (const double sign : {1.0, -1.0}) {
+        qTrial = q + sign * x;
         clampInto(qTrial);
         evaluate(model, qTrial, lastGroup);
         if (k > 0)
             restore(model, k, lastGroup);
-        for (int step = 0; step < kEscapeSteps && !outOfTime; ++step) {
-            nudged = qTrial;
-            const double start = g.residual;
-            jacobians(model, k);
-            levelStep(k, nudged, dq);
-            if (outOfTime)
-                break;
-            bool lowered = false;
-            for (double alpha = 1.0; alpha >= 1.0 / 16.0 && !lowered; alpha *= 0.5) {
-                qTrial = nudged + alpha * dq;
-                clampInto(qTrial);
-                evaluate(model, qTrial, lastGroup);
-                if (k > 0)
-                    restore(model, k, lastGroup);
-                lowered = !higherLevelsWorse(k) && g.residual < start;
-            }
-            if (!lowered) {
-                qTrial = nudged;
-                evaluate(model, qTrial, lastGroup);
-                break;
-            }
-        }
-        if (!outOfTime && !higherLevelsWorse(k) && g.residual < best) {
+        if (!higherLevelsWorse(k) && g.residual < best) {
             best = g.residual;
             dqRestore = qTrial;
             found = true;
         }
-    };
-    // the joints on their limits first: that nudge moves only the stalled limb; the fixed
-    // direction, which moves every free joint a little, when it does not help
-    if (onLimit) {
-        nudge = limitNudge;
-        trial();
-    }
-    if (!found && !outOfTime && size > 1e-12) {
-        nudge = (0.05 / size) * fixedNudge;
-        trial();
-        nudge = -nudge;
-        if (!outOfTime)
-            trial();
     }
     if (found)
         q = dqRestore;
@@ -740,10 +683,6 @@ std::optional<Error> Solver::prepare(const TaskStack& stack, const Eigen::Vector
     for (int i = 0; i < n; ++i) {
         const bool locked = (!options.locked.empty() && options.locked[i]) || w.lower[i] == w.upper[i];
         w.scaleBase[i] = locked ? 0.0 : (options.jointWeights.size() ? 1.0 / std::sqrt(options.jointWeights[i]) : 1.0);
-        // the rest pose's rows weighted alike: W makes the rest pose's objective Σ Wᵢ (qᵢ − restᵢ)²,
-        // so a heavier joint is also held closer to its rest value (without it, W would change the
-        // path of a solve but not the rest pose it settles in)
-        w.postureScale[i] = options.jointWeights.size() ? std::sqrt(options.jointWeights[i]) : 1.0;
     }
 
     // the active tasks, grouped by priority: loop closures first, then the levels in order
@@ -969,9 +908,8 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         // saddle where its gradient vanishes: it is nudged once along the directions it cannot see
         // at first order, and the solve goes on when that lowers it
         if (!improving && !allConverged()) {
-            // an escape costs an iteration: a solve cut at n iterations takes no more than n steps
             bool escaped = false;
-            for (int k = 0; k <= lastGroup && !escaped && iterations < options.maxIterations; ++k) {
+            for (int k = 0; k <= lastGroup && !escaped; ++k) {
                 Workspace::Group& group = w.groups[k];
                 if (group.escaped || !w.levelHasError(k, options.tolerance) || group.residual <= kNoiseFloor)
                     continue;
@@ -989,7 +927,6 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                 break;
             }
             if (escaped) {
-                ++iterations;
                 for (auto& group : w.groups)
                     group.lastPredicted = 0.0;
                 continue;

@@ -341,6 +341,23 @@ std::optional<Error> Reader::task(const json& value, const std::string& path, Ta
                     return e;
             }
         }
+        if (value.contains("rest_weights")) {
+            // how firmly the rest pose holds each joint (relative, > 0); joints left out: 1
+            const json& weights = value["rest_weights"];
+            const std::string weightsPath = path + ".rest_weights";
+            if (!weights.is_object())
+                return error(weightsPath, "expected {\"joint name\": weight, ...}");
+            out.restWeights = Eigen::VectorXd::Ones(m_model.dofCount());
+            for (auto it = weights.begin(); it != weights.end(); ++it) {
+                int d = -1;
+                if (auto e = dof(json(it.key()), weightsPath + "." + it.key(), d))
+                    return e;
+                if (auto e = number(it.value(), weightsPath + "." + it.key(), out.restWeights[d]))
+                    return e;
+                if (out.restWeights[d] <= 0.0)
+                    return error(weightsPath + "." + it.key(), "must be positive");
+            }
+        }
         break;
     }
     case TaskKind::LoopClosure:
@@ -523,6 +540,12 @@ nlohmann::json stackToJson(const Model& model, const StackDocument& document)
             for (int d = 0; d < model.dofCount() && d < task.restPose.size(); ++d)
                 rest[dofName(d)] = task.restPose[d];
             target["rest"] = rest;
+            if (task.restWeights.size() == model.dofCount()) {
+                json weights = json::object();
+                for (int d = 0; d < model.dofCount(); ++d)
+                    weights[dofName(d)] = task.restWeights[d];
+                out["rest_weights"] = weights;
+            }
             break;
         }
         case TaskKind::LoopClosure:

@@ -35,6 +35,7 @@ private slots:
     void standsOnTheGround();
     void draggingKeepsFeetAndBalance_data();
     void draggingKeepsFeetAndBalance();
+    void nearerChainFirst();
     void rolesRoundTripThroughAProject();
     void meshFeetStandOnTheirSoles_data();
     void meshFeetStandOnTheirSoles();
@@ -273,6 +274,39 @@ void TestSetup::draggingKeepsFeetAndBalance()
             }
         }
     }
+}
+
+void TestSetup::nearerChainFirst()
+{
+    // the setup's rest pose holds a joint more firmly the farther it is from the hands and the
+    // head: a drag of a hand bends the arm before it turns the hips, and the legs last
+    const auto model = loadRobot({"kid/kid.urdf", false});
+    const RobotSetup setup = setupRobot(*model, nullptr, withMeshes());
+    const Task& rest = *setup.stack.stack.find("rest");
+    const Eigen::VectorXd& w = rest.restWeights;
+    QCOMPARE(int(w.size()), model->dofCount());
+    auto weight = [&](const char* joint) { return w[model->findDof(joint)]; };
+    QCOMPARE(weight("r_elbow"), 1.0 / 16.0);
+    QCOMPARE(weight("head_pitch"), 1.0 / 16.0);
+    QVERIFY(weight("r_shoulder_roll") < weight("r_shoulder_pitch"));
+    QVERIFY(weight("r_shoulder_pitch") <= weight("l_hip_yaw"));
+    QVERIFY(weight("l_hip_yaw") < weight("l_knee"));
+    QCOMPARE(weight("l_knee"), 1.0);
+    // a 7 cm drag of the right hand up, forward and out from the rest pose: the elbow does the
+    // most, the hips the least
+    TaskStack stack = setup.stack.stack;
+    stack.find("right_hand")->targetPosition += Eigen::Vector3d(0.04, -0.03, 0.05);
+    Solver solver(model);
+    const auto weighted = solver.solve(stack, setup.restPose, setup.stack.options);
+    stack.find("rest")->restWeights.resize(0);
+    const auto unweighted = solver.solve(stack, setup.restPose, setup.stack.options);
+    QVERIFY(weighted.ok() && unweighted.ok());
+    QVERIFY2(weighted->status != SolveStatus::BudgetExhausted, toString(weighted->status).data());
+    QVERIFY(weighted.ok() && unweighted.ok());
+    const int elbow = model->findDof("r_elbow"), hip = model->findDof("l_hip_yaw");
+    QVERIFY2(std::abs(weighted->q[hip]) < 0.7 * std::abs(unweighted->q[hip]),
+             qPrintable(QString("hip yaw %1 rad weighted, %2 rad even").arg(weighted->q[hip]).arg(unweighted->q[hip])));
+    QVERIFY(std::abs(weighted->q[elbow]) > std::abs(unweighted->q[elbow]));
 }
 
 void TestSetup::rolesRoundTripThroughAProject()

@@ -314,6 +314,8 @@ void TestTasks::stackJsonErrors_data()
         << R"({"tasks": [{"id": "a", "kind": "center_of_mass", "axes": {"select": "line", "along": "z"}, "region_m": [[1,1],[2,1],[2,2]], "target": {"position": [0,0,0]}}]})"
         << "stack.tasks[0].region_m"
         << "expected at least 3 corners of a convex counter-clockwise polygon around the target, on a task with two controlled axes";
+    QTest::newRow("rest weight") << R"({"tasks": [{"id": "a", "kind": "posture", "rest_weights": {"joint2": 0}}]})"
+                                 << "stack.tasks[0].rest_weights.joint2" << "must be positive";
     QTest::newRow("region corner")
         << R"({"tasks": [{"id": "a", "kind": "center_of_mass", "axes": {"select": "line", "along": "z"}, "region_m": [[-1,-1],[1,"a"],[1,1]], "target": {"position": [0,0,0]}}]})"
         << "stack.tasks[0].region_m[1][1]" << "expected a number";

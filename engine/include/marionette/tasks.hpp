@@ -70,6 +70,10 @@ struct Task {
     int dof = -1;               // JointValue: the degree of freedom
     double targetValue = 0.0;   // JointValue: rad or m
     Eigen::VectorXd restPose;   // Posture: one value per degree of freedom (rad or m)
+    // Posture: how firmly the rest pose holds each degree of freedom, relative (> 0, usually at
+    // most 1); its rows are scaled by the square root, so the rest pose's objective is
+    // Σ wᵢ (qᵢ − restᵢ)². Empty: all 1 (the thesis's default value task).
+    Eigen::VectorXd restWeights;
     // CenterOfMass with two controlled axes: where the centre of mass may be, as offsets from
     // targetPosition along those two axes (m): a convex polygon, counter-clockwise, e.g. the
     // support polygon inset by a margin. Empty: exactly at the target (the thesis's task). Inside
