@@ -124,6 +124,26 @@ public:
         return std::nullopt;
     }
 
+    // {"joint name": number, ...} into `out`, one value per degree of freedom, those left out at
+    // `fill`: joint values, or weights (`weights`: positive)
+    std::optional<Error> jointNumbers(const json& value, const std::string& path, bool weights, double fill, Eigen::VectorXd& out) const
+    {
+        if (!value.is_object())
+            return error(path, weights ? "expected {\"joint name\": weight, ...}" : "expected {\"joint name\": value, ...}");
+        out = Eigen::VectorXd::Constant(m_model.dofCount(), fill);
+        for (auto it = value.begin(); it != value.end(); ++it) {
+            const std::string at = path + "." + it.key();
+            int d = -1;
+            if (auto e = dof(json(it.key()), at, d))
+                return e;
+            if (auto e = number(it.value(), at, out[d]))
+                return e;
+            if (weights && out[d] <= 0.0)
+                return error(at, "must be positive");
+        }
+        return std::nullopt;
+    }
+
     std::optional<Error> boolean(const json& object, const char* key, const std::string& path, bool& out) const
     {
         if (!object.contains(key))
@@ -329,35 +349,13 @@ std::optional<Error> Reader::task(const json& value, const std::string& path, Ta
         break;
     case TaskKind::Posture: {
         out.restPose = Eigen::VectorXd::Zero(m_model.dofCount());
-        if (target.contains("rest")) {
-            const json& rest = target["rest"];
-            if (!rest.is_object())
-                return error(targetPath + ".rest", "expected {\"joint name\": value, ...}");
-            for (auto it = rest.begin(); it != rest.end(); ++it) {
-                int d = -1;
-                if (auto e = dof(json(it.key()), targetPath + ".rest." + it.key(), d))
-                    return e;
-                if (auto e = number(it.value(), targetPath + ".rest." + it.key(), out.restPose[d]))
-                    return e;
-            }
-        }
-        if (value.contains("rest_weights")) {
-            // how firmly the rest pose holds each joint (relative, > 0); joints left out: 1
-            const json& weights = value["rest_weights"];
-            const std::string weightsPath = path + ".rest_weights";
-            if (!weights.is_object())
-                return error(weightsPath, "expected {\"joint name\": weight, ...}");
-            out.restWeights = Eigen::VectorXd::Ones(m_model.dofCount());
-            for (auto it = weights.begin(); it != weights.end(); ++it) {
-                int d = -1;
-                if (auto e = dof(json(it.key()), weightsPath + "." + it.key(), d))
-                    return e;
-                if (auto e = number(it.value(), weightsPath + "." + it.key(), out.restWeights[d]))
-                    return e;
-                if (out.restWeights[d] <= 0.0)
-                    return error(weightsPath + "." + it.key(), "must be positive");
-            }
-        }
+        if (target.contains("rest"))
+            if (auto e = jointNumbers(target["rest"], targetPath + ".rest", false, 0.0, out.restPose))
+                return e;
+        // how firmly the rest pose holds each joint (relative, > 0); joints left out: 1
+        if (value.contains("rest_weights"))
+            if (auto e = jointNumbers(value["rest_weights"], path + ".rest_weights", true, 1.0, out.restWeights))
+                return e;
         break;
     }
     case TaskKind::LoopClosure:
@@ -429,22 +427,9 @@ std::optional<Error> Reader::options(const json& value, const std::string& path,
             out.locked[d] = true;
         }
     }
-    if (value.contains("weights")) {
-        const json& weights = value["weights"];
-        if (!weights.is_object())
-            return error(path + ".weights", "expected {\"joint name\": weight, ...}");
-        out.jointWeights = Eigen::VectorXd::Ones(n);
-        for (auto it = weights.begin(); it != weights.end(); ++it) {
-            const std::string at = path + ".weights." + it.key();
-            int d = -1;
-            if (auto e = dof(json(it.key()), at, d))
-                return e;
-            if (auto e = number(it.value(), at, out.jointWeights[d]))
-                return e;
-            if (out.jointWeights[d] <= 0.0)
-                return error(at, "must be positive");
-        }
-    }
+    if (value.contains("weights"))
+        if (auto e = jointNumbers(value["weights"], path + ".weights", true, 1.0, out.jointWeights))
+            return e;
     if (value.contains("limits")) {
         const json& limits = value["limits"];
         if (!limits.is_object())
