@@ -61,7 +61,8 @@ int runSolve(const Arguments& args)
     ArgumentParser parser("marionette-cli solve",
                           "marionette-cli solve ROBOT.urdf STACK.json [--from POSE.json] [--timeout-ms MS] [--max-iterations N] [--json]\n"
                           "                     [--package-path DIR]...\n\n"
-                          "Solves the whole-body task stack (docs/stack-format.md) from the zero pose or from POSE.json\n"
+                          "Solves the whole-body task stack (docs/stack-format.md) from its rest pose (the first posture\n"
+                          "task's; the zero pose when it has none) or from POSE.json\n"
                           "({\"joint name\": value, ...}, rad or m) and prints the configuration (every movable joint,\n"
                           "mimic joints included, rad or m), each task's residual and each level's rank and rank defect.\n"
                           "Exit status: 0 converged or closest reachable (also when joint limits hold a task back),\n"
@@ -116,7 +117,14 @@ int runSolve(const Arguments& args)
         options.timeBudgetMs = *timeout;
     if (parser.value("--max-iterations"))
         options.maxIterations = int(*iterations);
+    // the stack's rest pose (where its author says the robot rests: the setup's targets are met
+    // there), else the zero pose
     Eigen::VectorXd seed = Eigen::VectorXd::Zero(model->dofCount());
+    for (const Task& task : document->stack.tasks)
+        if (task.enabled && task.kind == TaskKind::Posture && task.restPose.size() == model->dofCount()) {
+            seed = model->clamp(task.restPose);
+            break;
+        }
     if (const auto from = parser.value("--from")) {
         const auto pose = readPose(*model, *from);
         if (!pose) {

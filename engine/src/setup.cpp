@@ -401,6 +401,46 @@ Eigen::VectorXd nearerChainFirst(const Model& model, const RobotRoles& roles)
     return weights;
 }
 
+// The pose the setup starts from when no named pose is given: the zero pose, clamped into the
+// limits, with the joints of the hands', tools' and head's chains moved kReadyMargin (at most a
+// tenth of their range) off any limit they sit on or near. A chain resting on a limit cannot move
+// towards it, and a drag of its hand then reaches through the legs and trunk instead: on Wolfgang
+// both shoulder rolls rest on a limit at the zero pose, and a hand drag of a few centimetres from
+// there folded the hips to 99° where from a shoulder roll 0.15 rad off its limit it moved them
+// under 2°. The legs and the trunk below the arms stay as they are: the feet are pinned from this
+// pose, and the stance is the robot's own.
+constexpr double kReadyMargin = 0.15; // rad (or m for a prismatic joint, at most a tenth of its range)
+
+Eigen::VectorXd readyPose(const Model& model, const RobotRoles& roles, Eigen::VectorXd q)
+{
+    // links that carry a foot: the joints above them move the stance, not a hand
+    std::vector<bool> carriesFoot(model.linkCount(), false);
+    for (const Foot& foot : roles.feet)
+        for (int link = foot.link; link >= 0 && !carriesFoot[link]; link = model.links[link].parentLink)
+            carriesFoot[link] = true;
+    std::vector<int> effectors = roles.tools;
+    if (roles.head >= 0)
+        effectors.push_back(roles.head);
+    const Eigen::VectorXd lower = model.lowerLimits(), upper = model.upperLimits();
+    for (const int effector : effectors) {
+        for (int link = effector; link >= 0 && !carriesFoot[link] && model.links[link].parentJoint >= 0; link = model.links[link].parentLink) {
+            const Joint& joint = model.joints[model.links[link].parentJoint];
+            if (!joint.movable() || joint.isMimic() || joint.dof < 0)
+                continue;
+            const int dof = joint.dof;
+            const double range = upper[dof] - lower[dof];
+            if (!(range > 0.0))
+                continue; // a joint with no room
+            const double margin = std::isfinite(range) ? std::min(kReadyMargin, 0.1 * range) : kReadyMargin;
+            if (std::isfinite(lower[dof]))
+                q[dof] = std::max(q[dof], lower[dof] + margin);
+            if (std::isfinite(upper[dof]))
+                q[dof] = std::min(q[dof], upper[dof] - margin);
+        }
+    }
+    return q;
+}
+
 // Area centroid of a convex polygon; the mean of its points when it has no area.
 Eigen::Vector2d centroid(const std::vector<Eigen::Vector2d>& polygon)
 {
@@ -420,6 +460,30 @@ Eigen::Vector2d centroid(const std::vector<Eigen::Vector2d>& polygon)
         weighted += cross * (a + b);
     }
     return std::abs(area) < 1e-12 ? mean : Eigen::Vector2d(weighted / (3.0 * area));
+}
+
+// Where the balance holds the centre of mass (world x/y, m): where it is at the rest pose when that
+// lies in the inner half of the support polygon (the polygon shrunk by half about its centroid),
+// else the point of that inner half nearest it on the way to the centroid. A robot that stands
+// well at rest keeps its stance, and the first drag does not start by moving its whole body
+// (Wolfgang's centre of mass rests 3 cm behind the middle of its long feet: moving it there
+// leaned the robot and bent both arms 25° to hold the hands); one that rests near an edge is
+// brought inwards.
+Eigen::Vector2d balancePoint(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& com)
+{
+    const Eigen::Vector2d middle = centroid(polygon);
+    std::vector<Eigen::Vector2d> inner;
+    for (const Eigen::Vector2d& p : polygon)
+        inner.push_back(middle + 0.5 * (p - middle));
+    if (polygon.size() < 3 || insidePolygon(inner, com))
+        return polygon.size() < 3 ? middle : com;
+    // the farthest point towards the centre of mass still inside (bisection: the set is convex)
+    double in = 0.0, out = 1.0;
+    for (int i = 0; i < 40; ++i) {
+        const double t = 0.5 * (in + out);
+        (insidePolygon(inner, middle + t * (com - middle)) ? in : out) = t;
+    }
+    return middle + in * (com - middle);
 }
 
 Foot makeFoot(const Analysis& a, const End& end)
@@ -726,7 +790,7 @@ RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::
 {
     RobotSetup setup;
     setup.roles = roles;
-    setup.restPose = restPose.size() == model.dofCount() ? model.clamp(restPose) : model.clamp(Eigen::VectorXd::Zero(model.dofCount()));
+    setup.restPose = restPose.size() == model.dofCount() ? model.clamp(restPose) : readyPose(model, roles, model.clamp(Eigen::VectorXd::Zero(model.dofCount())));
     KinematicsData data(model);
     forwardKinematics(model, data, setup.restPose);
 
@@ -808,11 +872,11 @@ RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::
             com.kind = TaskKind::CenterOfMass;
             com.level = 2;
             com.base = base;
-            // x/y of the world (z is free), the target over the polygon's centroid
+            // x/y of the world (z is free), the target where it stands, or inside (balancePoint)
             com.linearAxes = AxisSelection::line(2, worldInBase.linear());
             const Eigen::Vector3d comWorld = rootInWorld * centerOfMass(model, data, 0);
-            const Eigen::Vector2d middle = centroid(setup.supportPolygon);
-            com.targetPosition = worldInBase * Eigen::Vector3d(middle.x(), middle.y(), comWorld.z());
+            const Eigen::Vector2d over = balancePoint(setup.supportPolygon, comWorld.head<2>());
+            com.targetPosition = worldInBase * Eigen::Vector3d(over.x(), over.y(), comWorld.z());
             stack.tasks.push_back(com);
         } else {
             setup.warnings.push_back(Warning{model.sourcePath, "", "the robot has no mass: no centre-of-mass task"});

@@ -6,6 +6,7 @@
 // joint panel that the next drag does not undo.
 
 #include "editorwindow.hpp"
+#include "requireshared.hpp"
 #include "testsupport.hpp"
 
 #include <marionette/editor/analysis.hpp>
@@ -64,6 +65,7 @@ private slots:
     void typedJointValueOnAKeyStaysOnThatKey();
     void dragMovesTheNearerChainNotTheHead();
     void pressOnTheHandDragsIt();
+    void handDragOnARealRobotMovesItsArm();
 };
 
 namespace {
@@ -752,6 +754,75 @@ void TestEditorFirstHour::pressOnTheHandDragsIt()
     QVERIFY2(document.undoStack()->undoText().contains(QStringLiteral("r_hand")), qPrintable(document.undoStack()->undoText()));
     const Eigen::Vector3d after = document.linkInWorld(hand->link) * hand->pointInLink;
     QVERIFY2((after - before).norm() > 0.01, qPrintable(QString::number((after - before).norm())));
+}
+
+void TestEditorFirstHour::handDragOnARealRobotMovesItsArm()
+{
+    // Wolfgang fresh from its URDF (both hands and the head held where they are, the feet pinned,
+    // the balance held): a drag of the right hand moves the right arm. The legs and the trunk
+    // barely move, no joint is driven to a limit it was not on, and every step of the drag
+    // settles within the drag's frame budget
+    MARIONETTE_REQUIRE_SHARED_ROBOTS();
+    auto opened = Document::open(QString::fromStdString(test::sharedRobotPath("wolfgang/wolfgang_description/urdf/robot.urdf")));
+    QVERIFY2(opened.ok(), opened.ok() ? "" : opened.error().message().c_str());
+    Document& document = *opened.value();
+    const Model& model = document.model();
+    const Eigen::VectorXd lower = document.lowerLimits(), upper = document.upperLimits();
+    const Eigen::VectorXd start = document.configuration();
+    // it starts in the setup's ready pose: the shoulder rolls, which rest on a limit at zero, off it
+    QCOMPARE(start, document.authoredStack().find("rest")->restPose);
+    for (const char* roll : {"LShoulderRoll", "RShoulderRoll"}) {
+        const int dof = model.findDof(roll);
+        QVERIFY(start[dof] > lower[dof] + 0.1 && start[dof] < upper[dof] - 0.1);
+    }
+    const int arm = model.findLink("r_lower_arm");
+    QVERIFY(arm >= 0);
+    // l_sole frame (m): back and up (the walk-through's drag on this robot), forward and up, out, down
+    const std::vector<Eigen::Vector3d> offsets = {{-0.047, 0.004, 0.045}, {0.05, 0.0, 0.05}, {0.0, -0.04, 0.0}, {0.0, 0.0, -0.04}};
+    for (const Eigen::Vector3d& offset : offsets) {
+        const QString row = QString("drag by (%1, %2, %3) m").arg(offset.x()).arg(offset.y()).arg(offset.z());
+        const std::string task = document.beginDrag(arm, Eigen::Vector3d::Zero());
+        QCOMPARE(task, std::string("right_hand"));
+        const Eigen::Vector3d from = document.stack().find(task)->targetPosition;
+        double worstLeg = 0.0, worstOther = 0.0;
+        std::string worstLegJoint, worstOtherJoint;
+        for (int step = 1; step <= 10; ++step) {
+            document.dragTo(from + offset * (step / 10.0));
+            QVERIFY(document.lastSolve());
+            QVERIFY2(document.lastSolve()->status != SolveStatus::BudgetExhausted, qPrintable(row + QString(", step %1").arg(step)));
+            const Eigen::VectorXd q = document.configuration();
+            for (int d = 0; d < model.dofCount(); ++d) {
+                const std::string& joint = model.joints[model.dofJoints[d]].name;
+                if (joint.rfind("RShoulder", 0) == 0 || joint == "RElbow")
+                    continue; // the dragged arm
+                const double moved = std::abs(degrees(q[d] - start[d]));
+                const bool leg = joint.find("Hip") != std::string::npos || joint.find("Knee") != std::string::npos || joint.find("Ankle") != std::string::npos;
+                double& worst = leg ? worstLeg : worstOther;
+                if (moved > worst) {
+                    worst = moved;
+                    (leg ? worstLegJoint : worstOtherJoint) = joint;
+                }
+                // no joint is driven to a limit it did not rest on (the knees rest on theirs)
+                const double margin = 1.0 * M_PI / 180.0;
+                const bool atLimit = q[d] < lower[d] + margin || q[d] > upper[d] - margin;
+                const bool wasAtLimit = start[d] < lower[d] + margin || start[d] > upper[d] - margin;
+                QVERIFY2(!atLimit || wasAtLimit, qPrintable(row + QString(": %1 driven to its limit (%2°)").arg(joint.c_str()).arg(degrees(q[d]))));
+            }
+        }
+        document.commitDrag();
+        // the hand is where it was dragged to (the drags are within the arm's reach)
+        for (const TaskReport& report : document.lastSolve()->tasks)
+            if (report.id == "right_hand")
+                QVERIFY2(report.residual < 1e-3, qPrintable(row + QString(": the hand is %1 m off").arg(report.residual)));
+        // measured: the legs 1.0–3.3°, the left arm and the head 1.8–6.8° (the left hand and the
+        // head are held while the trunk turns a little); before the ready pose, the hips folded 99°
+        qInfo("%s: the legs moved at most %.1f° (%s), the left arm and the head %.1f° (%s)", qPrintable(row), worstLeg,
+              worstLegJoint.c_str(), worstOther, worstOtherJoint.c_str());
+        QVERIFY2(worstLeg < 5.0, qPrintable(row + QString(": %1 moved %2°").arg(worstLegJoint.c_str()).arg(worstLeg)));
+        QVERIFY2(worstOther < 10.0, qPrintable(row + QString(": %1 moved %2°").arg(worstOtherJoint.c_str()).arg(worstOther)));
+        document.undoStack()->undo();
+        QVERIFY((document.configuration() - start).norm() < 1e-12);
+    }
 }
 
 QTEST_MAIN(TestEditorFirstHour)

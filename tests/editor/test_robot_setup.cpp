@@ -270,21 +270,27 @@ void TestRobotSetup::namedPoseBecomesTheRestPose()
 {
     const auto document = openDocument(test::testDataPath("urdf/setup/biped.urdf"));
     const Model& model = document->model();
+    // the default rest pose is the ready pose: the zero pose with the elbows, which rest on their
+    // limit (0 rad) there, bent 0.15 rad off it; every other joint at zero
     const Eigen::VectorXd zero = document->authoredStack().find("rest")->restPose;
     QCOMPARE(zero.size(), model.dofCount());
-    QCOMPARE(zero.cwiseAbs().sum(), 0.0);
+    for (int dof = 0; dof < model.dofCount(); ++dof) {
+        const std::string& joint = model.joints[model.dofJoints[dof]].name;
+        const double expected = joint == "LeftElbow" || joint == "RightElbow" ? -0.15 : 0.0;
+        QVERIFY2(std::abs(zero[dof] - expected) < 1e-12, qPrintable(QString("%1 rests at %2 rad").arg(joint.c_str()).arg(zero[dof])));
+    }
     QTemporaryDir dir;
     const QString file = dir.filePath("biped.marionette");
     {
-        // biped.srdf names two poses: both offered after the zero pose
+        // biped.srdf names two poses: both offered after the ready pose
         RobotSetupDialog dialog(*document);
         QComboBox* rest = dialog.combo("rest");
         QVERIFY(rest);
         QStringList offered;
         for (int i = 0; i < rest->count(); ++i)
             offered << rest->itemText(i);
-        QCOMPARE(offered, (QStringList{"Zero pose / URDF", "arms_forward", "left_arm_bent"}));
-        QCOMPARE(rest->currentText(), QString("Zero pose / URDF"));
+        QCOMPARE(offered, (QStringList{"Ready pose (URDF zero)", "arms_forward", "left_arm_bent"}));
+        QCOMPARE(rest->currentText(), QString("Ready pose (URDF zero)"));
         const int entries = document->undoStack()->count();
         rest->setCurrentText("left_arm_bent");
         QVERIFY(dialog.apply());
@@ -311,12 +317,12 @@ void TestRobotSetup::namedPoseBecomesTheRestPose()
         QCOMPARE(dialog.combo("rest")->count(), 3);
     }
 
-    // undo: the zero pose again
+    // undo: the ready pose again
     document->undoStack()->undo();
     QCOMPARE(document->authoredStack().find("rest")->restPose, zero);
     QCOMPARE(projectRestPoseName(document->project()), std::string());
     RobotSetupDialog dialog(*document);
-    QCOMPARE(dialog.combo("rest")->currentText(), QString("Zero pose / URDF"));
+    QCOMPARE(dialog.combo("rest")->currentText(), QString("Ready pose (URDF zero)"));
 }
 
 void TestRobotSetup::noticeListsEveryWarningWithoutBlocking()
@@ -345,3 +351,4 @@ void TestRobotSetup::noticeListsEveryWarningWithoutBlocking()
 
 QTEST_MAIN(TestRobotSetup)
 #include "test_robot_setup.moc"
+

@@ -36,6 +36,8 @@ private slots:
     void draggingKeepsFeetAndBalance_data();
     void draggingKeepsFeetAndBalance();
     void nearerChainFirst();
+    void readyPoseKeepsTheArmsOffTheirLimits_data();
+    void readyPoseKeepsTheArmsOffTheirLimits();
     void rolesRoundTripThroughAProject();
     void meshFeetStandOnTheirSoles_data();
     void meshFeetStandOnTheirSoles();
@@ -307,6 +309,68 @@ void TestSetup::nearerChainFirst()
     QVERIFY2(std::abs(weighted->q[hip]) < 0.7 * std::abs(unweighted->q[hip]),
              qPrintable(QString("hip yaw %1 rad weighted, %2 rad even").arg(weighted->q[hip]).arg(unweighted->q[hip])));
     QVERIFY(std::abs(weighted->q[elbow]) > std::abs(unweighted->q[elbow]));
+}
+
+void TestSetup::readyPoseKeepsTheArmsOffTheirLimits_data()
+{
+    addLeggedRows();
+    QTest::newRow("arm7") << "arm7/arm7.urdf" << false;
+    QTest::newRow("panda") << "panda/example-robot-data/robots/panda_description/urdf/panda.urdf" << true;
+}
+
+void TestSetup::readyPoseKeepsTheArmsOffTheirLimits()
+{
+    // the rest pose the setup starts from: the zero pose, with every joint between the trunk and a
+    // hand, tool or the head that rests on a limit there moved 0.15 rad (at most a tenth of its
+    // range) inside it, so that a drag can move it both ways; the legs as they are at zero
+    QFETCH(QString, path);
+    QFETCH(bool, shared);
+    if (shared)
+        MARIONETTE_REQUIRE_SHARED_ROBOTS();
+    const auto model = loadRobot({path, shared});
+    const RobotSetup setup = setupRobot(*model, nullptr, withMeshes());
+    auto above = [&](const std::vector<int>& links) {
+        std::vector<bool> marked(model->linkCount(), false);
+        for (int link : links)
+            for (; link >= 0; link = model->links[link].parentLink)
+                marked[link] = true;
+        return marked;
+    };
+    std::vector<int> effectors = setup.roles.tools, feet;
+    if (setup.roles.head >= 0)
+        effectors.push_back(setup.roles.head);
+    for (const Foot& foot : setup.roles.feet)
+        feet.push_back(foot.link);
+    const std::vector<bool> carriesEffector = above(effectors), carriesFoot = above(feet);
+    const Eigen::VectorXd lower = model->lowerLimits(), upper = model->upperLimits();
+    const Eigen::VectorXd zero = model->clamp(Eigen::VectorXd::Zero(model->dofCount()));
+    int moved = 0;
+    for (const Joint& joint : model->joints) {
+        if (!joint.movable() || joint.isMimic())
+            continue;
+        const int dof = joint.dof;
+        const double q = setup.restPose[dof];
+        const QString where = QString("%1 at %2 rad (limits %3 … %4)").arg(joint.name.c_str()).arg(q).arg(lower[dof]).arg(upper[dof]);
+        QVERIFY2(q >= lower[dof] && q <= upper[dof], qPrintable(where));
+        if (carriesEffector[joint.childLink] && !carriesFoot[joint.childLink]) {
+            const double range = upper[dof] - lower[dof];
+            const double margin = std::isfinite(range) ? std::min(0.15, 0.1 * range) : 0.15;
+            QVERIFY2(q >= lower[dof] + margin - 1e-12 && q <= upper[dof] - margin + 1e-12, qPrintable(where));
+            moved += q != zero[dof] ? 1 : 0;
+        } else {
+            QVERIFY2(q == zero[dof], qPrintable(where + ", moved off the zero pose"));
+        }
+    }
+    qInfo("%d joints of the arms and neck moved off a limit", moved);
+    // the default stack's targets are met at this pose: the robot starts at rest
+    Solver solver(model);
+    SolverOptions options = setup.stack.options;
+    options.maxIterations = 0;
+    const auto residuals = solver.solve(setup.stack.stack, setup.restPose, options);
+    QVERIFY(residuals.ok());
+    for (const TaskReport& task : residuals->tasks)
+        if (task.id != "balance" && task.id != "rest")
+            QVERIFY2(task.residual < 1e-9, qPrintable(QString("%1: %2").arg(task.id.c_str()).arg(task.residual)));
 }
 
 void TestSetup::rolesRoundTripThroughAProject()

@@ -80,7 +80,9 @@ struct NamedPose {
 struct RobotSetup {
     RobotRoles roles;
     Anchor anchor;                              // the anchor link and its placement: the lowest sole at z = 0
-    Eigen::VectorXd restPose;                   // the zero pose clamped into the limits, or a named pose
+    // the zero pose clamped into the limits, the hands' and head's chains moved off their limits
+    // (ready to drag), or a named pose
+    Eigen::VectorXd restPose;
     std::vector<Eigen::Vector2d> supportPolygon; // m, world x/y, counter-clockwise convex hull of the feet's contacts
     StackDocument stack;                        // the default stack (above)
     std::vector<NamedPose> namedPoses;           // rest poses offered by an SRDF
@@ -105,7 +107,7 @@ RobotRoles detectRoles(const Model& model, const SetupOptions& options = {});
 Foot footOfLink(const Model& model, int link, const SetupOptions& options = {});
 
 // The anchor, support polygon and default stack for these roles. `restPose` (one value per degree
-// of freedom) replaces the zero pose as the posture target when given.
+// of freedom) replaces the ready pose (see RobotSetup::restPose) as the posture target when given.
 RobotSetup buildSetup(const Model& model, const RobotRoles& roles, const Eigen::VectorXd& restPose = {}, const SetupOptions& options = {});
 
 // The configuration of a named pose: the zero pose with the pose's joints set, clamped into the

@@ -28,7 +28,7 @@ namespace marionette::editor {
 namespace {
 
 const QString kNone = QStringLiteral("—");
-const QString kZeroPose = QStringLiteral("Zero pose / URDF");
+const QString kZeroPose = QStringLiteral("Ready pose (URDF zero)");
 
 // the role colours of the preview (RGBA)
 const Eigen::Vector4f kFootColor(0.2f, 0.85f, 0.35f, 1.0f);
@@ -78,7 +78,8 @@ RobotSetupDialog::RobotSetupDialog(Document& document, QWidget* parent)
     addCombo(QStringLiteral("left_hand"), tr("Left hand"), links);
     addCombo(QStringLiteral("right_hand"), tr("Right hand"), links);
     addCombo(QStringLiteral("anchor"), tr("Anchor foot"), links);
-    // the rest pose: the zero pose, or a named pose of the SRDF (saved with the project, else
+    // the rest pose: the ready pose (the zero pose, the hands' and head's joints off their limits),
+    // or a named pose of the SRDF (saved with the project, else
     // read from the SRDF beside the URDF)
     m_namedPoses = projectNamedPoses(document.project());
     if (m_namedPoses.empty() && !model.sourcePath.empty()) {
@@ -91,7 +92,7 @@ RobotSetupDialog::RobotSetupDialog(Document& document, QWidget* parent)
     for (const NamedPose& pose : m_namedPoses)
         restPoses << QString::fromStdString(pose.name);
     addCombo(QStringLiteral("rest"), tr("Rest pose"), restPoses);
-    combo(QStringLiteral("rest"))->setToolTip(tr("The posture the rest task pulls toward: the URDF's zero pose or a named pose of the SRDF"));
+    combo(QStringLiteral("rest"))->setToolTip(tr("The posture the rest task pulls toward: the URDF's zero pose with the arms' and head's joints moved off their limits (ready to drag), or a named pose of the SRDF"));
     if (const QString saved = QString::fromStdString(projectRestPoseName(document.project())); restPoses.contains(saved)) {
         const QSignalBlocker quiet(combo(QStringLiteral("rest"))); // nothing to redraw yet
         combo(QStringLiteral("rest"))->setCurrentText(saved);
@@ -243,7 +244,7 @@ bool RobotSetupDialog::apply()
 RobotSetup RobotSetupDialog::setupOf(const RobotRoles& roles) const
 {
     const Model& model = m_document.model();
-    const int chosen = combo(QStringLiteral("rest"))->currentIndex() - 1; // the first entry is the zero pose
+    const int chosen = combo(QStringLiteral("rest"))->currentIndex() - 1; // the first entry is the ready pose
     const bool named = chosen >= 0 && chosen < int(m_namedPoses.size());
     RobotSetup setup = buildSetup(model, roles, named ? namedPoseConfiguration(model, m_namedPoses[chosen]) : Eigen::VectorXd(), m_setupOptions);
     setup.namedPoses = m_namedPoses;

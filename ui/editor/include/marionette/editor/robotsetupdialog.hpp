@@ -46,7 +46,7 @@ public:
     // Puts roles into the widgets (tests set them the way a user would).
     void setRoles(const RobotRoles& roles);
     // The combo of a role: "kind", "trunk", "head", "left_foot", "right_foot", "left_hand",
-    // "right_hand", "anchor", "rest" (the rest pose: "Zero pose / URDF" or a named pose of the
+    // "right_hand", "anchor", "rest" (the rest pose: "Ready pose (URDF zero)" or a named pose of the
     // SRDF); the line edits "feet" and "tools" hold comma-separated link names.
     QComboBox* combo(const QString& role) const;
     QLineEdit* list(const QString& role) const;
