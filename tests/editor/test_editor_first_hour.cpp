@@ -27,6 +27,7 @@
 #include <QLabel>
 #include <QMenu>
 #include <QMenuBar>
+#include <QRegularExpression>
 #include <QScrollBar>
 #include <QSettings>
 #include <QStandardPaths>
@@ -35,6 +36,7 @@
 #include <QToolButton>
 #include <QToolTip>
 #include <QUndoStack>
+#include <QVector3D>
 #include <QtTest>
 
 using namespace marionette;
@@ -65,6 +67,7 @@ private slots:
     void typedJointValueOnAKeyStaysOnThatKey();
     void dragMovesTheNearerChainNotTheHead();
     void pressOnTheHandDragsIt();
+    void handDragOnARealRobotMovesItsArm_data();
     void handDragOnARealRobotMovesItsArm();
 };
 
@@ -756,57 +759,73 @@ void TestEditorFirstHour::pressOnTheHandDragsIt()
     QVERIFY2((after - before).norm() > 0.01, qPrintable(QString::number((after - before).norm())));
 }
 
+void TestEditorFirstHour::handDragOnARealRobotMovesItsArm_data()
+{
+    QTest::addColumn<QString>("path");
+    QTest::addColumn<QString>("pressed"); // the link pressed: the right hand's, or its forearm's
+    QTest::addColumn<QString>("arm");     // the dragged arm's joints (a pattern of their names)
+    QTest::addColumn<QString>("legs");    // the legs' joints
+    QTest::addColumn<QList<QVector3D>>("offsets"); // the drags, in the base frame (m)
+    // back and up (the walk-through's drag on this robot), forward and up, out, down
+    QTest::newRow("wolfgang") << "wolfgang/wolfgang_description/urdf/robot.urdf" << "r_lower_arm" << "^R(Shoulder|Elbow)" << "Hip|Knee|Ankle"
+                              << QList<QVector3D>{{-0.047f, 0.004f, 0.045f}, {0.05f, 0.0f, 0.05f}, {0.0f, -0.04f, 0.0f}, {0.0f, 0.0f, -0.04f}};
+    // forward and out: iCub's shoulder swings back 5° at most and its arm hangs nearly straight,
+    // so a hand moved up, back or down takes the trunk along, as the task needs
+    QTest::newRow("icub") << "icub/example-robot-data/robots/icub_description/robots/icub.urdf" << "r_hand" << "^r_(shoulder|elbow|wrist)"
+                          << "hip|knee|ankle" << QList<QVector3D>{{0.04f, 0.0f, 0.0f}, {0.0f, -0.04f, 0.0f}};
+}
+
 void TestEditorFirstHour::handDragOnARealRobotMovesItsArm()
 {
-    // Wolfgang fresh from its URDF (both hands and the head held where they are, the feet pinned,
-    // the balance held): a drag of the right hand moves the right arm. The legs and the trunk
-    // barely move, no joint is driven to a limit it was not on, and every step of the drag
-    // settles within the drag's frame budget
+    // a humanoid fresh from its URDF (both hands and the head held where they are, the feet
+    // pinned, the balance held): a drag of the right hand moves the right arm. The legs, the trunk,
+    // the other arm and the head barely move, no joint is driven to a limit it did not rest on, and
+    // every step of the drag settles within the drag's frame budget
     MARIONETTE_REQUIRE_SHARED_ROBOTS();
-    auto opened = Document::open(QString::fromStdString(test::sharedRobotPath("wolfgang/wolfgang_description/urdf/robot.urdf")));
+    QFETCH(QString, path);
+    QFETCH(QString, pressed);
+    QFETCH(QString, arm);
+    QFETCH(QString, legs);
+    QFETCH(QList<QVector3D>, offsets);
+    auto opened = Document::open(QString::fromStdString(test::sharedRobotPath(path)));
     QVERIFY2(opened.ok(), opened.ok() ? "" : opened.error().message().c_str());
     Document& document = *opened.value();
     const Model& model = document.model();
     const Eigen::VectorXd lower = document.lowerLimits(), upper = document.upperLimits();
     const Eigen::VectorXd start = document.configuration();
-    // it starts in the setup's ready pose: the shoulder rolls, which rest on a limit at zero, off it
+    // it starts in the setup's ready pose
     QCOMPARE(start, document.authoredStack().find("rest")->restPose);
-    for (const char* roll : {"LShoulderRoll", "RShoulderRoll"}) {
-        const int dof = model.findDof(roll);
-        QVERIFY(start[dof] > lower[dof] + 0.1 && start[dof] < upper[dof] - 0.1);
-    }
-    const int arm = model.findLink("r_lower_arm");
-    QVERIFY(arm >= 0);
-    // l_sole frame (m): back and up (the walk-through's drag on this robot), forward and up, out, down
-    const std::vector<Eigen::Vector3d> offsets = {{-0.047, 0.004, 0.045}, {0.05, 0.0, 0.05}, {0.0, -0.04, 0.0}, {0.0, 0.0, -0.04}};
-    for (const Eigen::Vector3d& offset : offsets) {
+    const int link = model.findLink(pressed.toStdString());
+    QVERIFY(link >= 0);
+    const QRegularExpression armJoint(arm), legJoint(legs);
+    for (const QVector3D& drag : offsets) {
+        const Eigen::Vector3d offset(drag.x(), drag.y(), drag.z());
         const QString row = QString("drag by (%1, %2, %3) m").arg(offset.x()).arg(offset.y()).arg(offset.z());
-        const std::string task = document.beginDrag(arm, Eigen::Vector3d::Zero());
+        const std::string task = document.beginDrag(link, Eigen::Vector3d::Zero());
         QCOMPARE(task, std::string("right_hand"));
         const Eigen::Vector3d from = document.stack().find(task)->targetPosition;
         double worstLeg = 0.0, worstOther = 0.0;
-        std::string worstLegJoint, worstOtherJoint;
+        QString worstLegJoint, worstOtherJoint;
         for (int step = 1; step <= 10; ++step) {
             document.dragTo(from + offset * (step / 10.0));
             QVERIFY(document.lastSolve());
             QVERIFY2(document.lastSolve()->status != SolveStatus::BudgetExhausted, qPrintable(row + QString(", step %1").arg(step)));
             const Eigen::VectorXd q = document.configuration();
             for (int d = 0; d < model.dofCount(); ++d) {
-                const std::string& joint = model.joints[model.dofJoints[d]].name;
-                if (joint.rfind("RShoulder", 0) == 0 || joint == "RElbow")
+                const QString joint = QString::fromStdString(model.joints[model.dofJoints[d]].name);
+                if (armJoint.match(joint).hasMatch())
                     continue; // the dragged arm
                 const double moved = std::abs(degrees(q[d] - start[d]));
-                const bool leg = joint.find("Hip") != std::string::npos || joint.find("Knee") != std::string::npos || joint.find("Ankle") != std::string::npos;
-                double& worst = leg ? worstLeg : worstOther;
-                if (moved > worst) {
-                    worst = moved;
+                const bool leg = legJoint.match(joint).hasMatch();
+                if (moved > (leg ? worstLeg : worstOther)) {
+                    (leg ? worstLeg : worstOther) = moved;
                     (leg ? worstLegJoint : worstOtherJoint) = joint;
                 }
-                // no joint is driven to a limit it did not rest on (the knees rest on theirs)
+                // no joint is driven to a limit it did not rest on (Wolfgang's knees rest on theirs)
                 const double margin = 1.0 * M_PI / 180.0;
                 const bool atLimit = q[d] < lower[d] + margin || q[d] > upper[d] - margin;
                 const bool wasAtLimit = start[d] < lower[d] + margin || start[d] > upper[d] - margin;
-                QVERIFY2(!atLimit || wasAtLimit, qPrintable(row + QString(": %1 driven to its limit (%2°)").arg(joint.c_str()).arg(degrees(q[d]))));
+                QVERIFY2(!atLimit || wasAtLimit, qPrintable(row + QString(": %1 driven to its limit (%2°)").arg(joint).arg(degrees(q[d]))));
             }
         }
         document.commitDrag();
@@ -814,12 +833,13 @@ void TestEditorFirstHour::handDragOnARealRobotMovesItsArm()
         for (const TaskReport& report : document.lastSolve()->tasks)
             if (report.id == "right_hand")
                 QVERIFY2(report.residual < 1e-3, qPrintable(row + QString(": the hand is %1 m off").arg(report.residual)));
-        // measured: the legs 1.0–3.3°, the left arm and the head 1.8–6.8° (the left hand and the
-        // head are held while the trunk turns a little); before the ready pose, the hips folded 99°
-        qInfo("%s: the legs moved at most %.1f° (%s), the left arm and the head %.1f° (%s)", qPrintable(row), worstLeg,
-              worstLegJoint.c_str(), worstOther, worstOtherJoint.c_str());
-        QVERIFY2(worstLeg < 5.0, qPrintable(row + QString(": %1 moved %2°").arg(worstLegJoint.c_str()).arg(worstLeg)));
-        QVERIFY2(worstOther < 10.0, qPrintable(row + QString(": %1 moved %2°").arg(worstOtherJoint.c_str()).arg(worstOther)));
+        // measured on Wolfgang: the legs 1.0–3.3°, the left arm and the head 1.8–6.8° (the left hand
+        // and the head are held while the trunk turns a little); on iCub the legs 2.1–3.1°, the
+        // rest 5–6°. Before the ready pose, Wolfgang's hips folded to 99°
+        qInfo("%s: the legs moved at most %.1f° (%s), the trunk, the left arm and the head %.1f° (%s)", qPrintable(row), worstLeg,
+              qPrintable(worstLegJoint), worstOther, qPrintable(worstOtherJoint));
+        QVERIFY2(worstLeg < 5.0, qPrintable(row + QString(": %1 moved %2°").arg(worstLegJoint).arg(worstLeg)));
+        QVERIFY2(worstOther < 10.0, qPrintable(row + QString(": %1 moved %2°").arg(worstOtherJoint).arg(worstOther)));
         document.undoStack()->undo();
         QVERIFY((document.configuration() - start).norm() < 1e-12);
     }
