@@ -463,25 +463,32 @@ void TestEditor::rotateDragTurnsTheTool()
     camera.target = document.linkInWorld(tool).translation();
     camera.distance = 0.8;
     viewport.setCamera(camera);
-    // press on the last link and, with R held, move 60 px right: a 30° clockwise turn on screen
+    // press on the last link and, with R held, sweep 30° clockwise around the tool on screen: the
+    // tool (the setup's tool task, on the frame fixed to that link) turns 30° clockwise about the
+    // view axis
     const Eigen::Vector3d grab = document.linkInWorld(flange >= 0 ? flange : tool).translation();
     const auto pixel = viewport.project(grab);
-    QVERIFY(pixel);
+    const auto pivot = viewport.project(document.linkInWorld(tool).translation());
+    QVERIFY(pixel && pivot);
+    const QPointF arm = *pixel - *pivot;
+    QVERIFY2(std::hypot(arm.x(), arm.y()) > 30.0, "the press is too near the tool on screen to sweep around it");
+    const double sweep = -M_PI / 6.0; // clockwise on screen (y down): the vector turns by −30° in y-up terms
+    const QPointF swept(arm.x() * std::cos(sweep) + arm.y() * std::sin(sweep), -arm.x() * std::sin(sweep) + arm.y() * std::cos(sweep));
     const Eigen::Matrix3d before = document.linkInWorld(tool).linear();
     std::set<std::string> tasksBefore;
     for (const Task& task : document.stack().tasks)
         tasksBefore.insert(task.id);
     QTest::keyPress(&viewport, Qt::Key_R);
-    drag(&viewport, pixel->toPoint(), pixel->toPoint() + QPoint(60, 0));
+    drag(&viewport, pixel->toPoint(), (*pivot + swept).toPoint());
     QTest::keyRelease(&viewport, Qt::Key_R);
-    // the link had no task: the drag's own ended with it, and the pose stays
+    // the drag left no task of its own behind
     for (const Task& task : document.stack().tasks) // the automatic setup's own tool task was there before
         QVERIFY2(task.link < 0 || (task.link != flange && task.link != tool) || tasksBefore.count(task.id), task.id.c_str());
     const Eigen::Vector3d towardViewer = (camera.eye() - camera.target).normalized();
     const Eigen::AngleAxisd turn(document.linkInWorld(tool).linear() * before.transpose());
     const double about = (turn.angle() * turn.axis()).dot(towardViewer);
-    QEXPECT_FAIL("", "known defect: with the automatic setup of a bare URDF, the arm's tool task makes the R-turn 0.96 rad instead of 30° (see the note of this revision)", Abort);
-    QVERIFY2(std::abs(about + M_PI / 6.0) < 0.02, qPrintable(QString("turned %1 rad about the view axis").arg(about)));
+    // to the pixel the release lands on (±1 px on a 30 px arm: about 2°)
+    QVERIFY2(std::abs(about - sweep) < 0.04, qPrintable(QString("turned %1 rad about the view axis").arg(about)));
 }
 
 namespace {
@@ -556,7 +563,7 @@ void TestEditor::gizmoArrowMovesTheTargetAlongItsAxis()
     Document& document = w.document();
     Viewport& viewport = w.viewport();
     poseKidHand(w);
-    holdLink(document, "r_hand", TaskKind::Position); // a drag without a task leaves none behind: give it one
+    QVERIFY(document.stack().find("right_hand")); // the automatic setup's hand task, which the arrow moves
     const int hand = document.model().findLink("r_hand");
     const auto center = viewport.gizmoCenter();
     QVERIFY(center);
@@ -592,7 +599,6 @@ void TestEditor::gizmoArrowMovesTheTargetAlongItsAxis()
     QVERIFY2(std::abs(up - metres) < 0.1 * metres, qPrintable(QString("the target rose %1 m, expected %2 m").arg(up).arg(metres)));
     // the hand followed
     const Eigen::Vector3d effector = document.linkInWorld(task->link) * task->pointInLink;
-    QEXPECT_FAIL("", "known defect: with the automatic setup of a bare URDF (feet pinned, balance kept) the hand falls 3.4 cm short of the arrow's target (see the note of this revision)", Abort);
     QVERIFY2((effector - target).norm() < 1e-3, qPrintable(QString("the hand is %1 m from its target").arg((effector - target).norm())));
     QVERIFY((*viewport.gizmoCenter() - effector).norm() < 1e-12); // and the gizmo with it
 
