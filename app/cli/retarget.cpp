@@ -3,6 +3,7 @@
 #include "arguments.hpp"
 #include "commands.hpp"
 #include "motion_cli.hpp"
+#include "robot_setup.hpp"
 
 #include <marionette/retarget.hpp>
 #include <marionette/urdf.hpp>
@@ -26,7 +27,7 @@ int runRetarget(const Arguments& args)
                           "'marionette-cli check' (with --fix-timing where the target is slower) on the result.");
     parser.addOption("--robot", "the robot to carry the motion over to", "TARGET.urdf");
     parser.addOption("-o", "the project to write", "OUT.marionette");
-    parser.addOption("--srdf", "the target's SRDF (accepted; the roles are found from link names)", "FILE");
+    parser.addOption("--srdf", "the target's MoveIt SRDF, whose groups and end effectors name its roles (default: TARGET.srdf beside the URDF)", "FILE");
     parser.addOption("--tolerance", "a key's task missing its target by more is listed (m or rad, default 0.001)", "VALUE");
     parser.addFlag("--json", "print the report as one JSON object");
     addProjectOptions(parser);
@@ -46,18 +47,18 @@ int runRetarget(const Arguments& args)
     auto source = loadProjectForCli(command, parser, parser.positionals().front());
     if (!source)
         return 2;
-    UrdfOptions urdfOptions;
-    urdfOptions.packagePaths = parser.values("--package-path");
-    const auto target = loadUrdfFile(*robot, urdfOptions);
-    if (!target) {
-        std::cerr << command << ": " << target.error().message() << "\n";
+    // the target with its setup's roles (an SRDF's, given or beside the URDF, win over the guesses)
+    const auto target = loadRobotWithSetup(command, parser, *robot);
+    if (!target)
         return 2;
-    }
     RetargetReport report;
-    auto project = retargetProject(source->project, *source->model, target->model, *robot, *out, &report, *tolerance, [](int done, int total) {
-        std::cerr << "\rkeys re-solved: " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
-        return true;
-    });
+    auto project = retargetProject(
+        source->project, *source->model, target->model, *robot, *out, &report, *tolerance,
+        [](int done, int total) {
+            std::cerr << "\rkeys re-solved: " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
+            return true;
+        },
+        &target->setup.roles);
     if (!project) {
         const Error& error = project.error();
         std::cerr << command << ": " << (error.file.empty() ? source->path + ": " : std::string()) << error.message() << "\n";

@@ -110,7 +110,7 @@ Result<Project> importBvhProject(const BvhMotion& motion, const std::shared_ptr<
         report.mapping[part] = motion.joints[joint].name;
 
     // the robot's parts
-    const RobotRoles roles = robotRoles(model);
+    const BodyRoles roles = bodyRoles(model);
     if (!roles.isHumanoid())
         return Error{model.sourcePath, "", "the robot has no pair of feet and hands to follow a performer with (found: " +
                                                std::string(roles.hasFeet() ? "feet" : "no feet") + ", " + (roles.hasHands() ? "hands" : "no hands") + ")"};

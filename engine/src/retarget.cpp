@@ -5,6 +5,7 @@
 #include "marionette/kinematics.hpp"
 #include "marionette/motion.hpp"
 #include "marionette/roles.hpp"
+#include "marionette/setup.hpp"
 #include "marionette/solver.hpp"
 #include "marionette/trajectory_io.hpp"
 
@@ -42,11 +43,11 @@ struct LinkMap {
 
 Result<Project> retargetProject(const Project& source, const Model& sourceModel, const std::shared_ptr<const Model>& targetPointer,
                                 const std::string& urdfPath, const std::string& projectPath, RetargetReport* reportOut, double tolerance,
-                                const ReuseProgress& progress)
+                                const ReuseProgress& progress, const RobotRoles* targetRoles)
 {
     const Model& target = *targetPointer;
     RetargetReport report;
-    const RobotRoles sr = robotRoles(sourceModel), tr = robotRoles(target);
+    const BodyRoles sr = bodyRoles(sourceModel, source), tr = targetRoles ? bodyRoles(target, *targetRoles) : bodyRoles(target);
     if (!sr.isHumanoid())
         return Error{sourceModel.sourcePath, "", "the source robot has no pair of feet and hands: only humanoids are retargeted"};
     if (!tr.isHumanoid())

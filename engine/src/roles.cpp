@@ -1,66 +1,17 @@
-// Robot roles by link names.
+// The body roles of motion reuse, from the robot setup's.
 
 #include "marionette/roles.hpp"
 
 #include "marionette/kinematics.hpp"
+#include "marionette/project.hpp"
+#include "marionette/setup.hpp"
+#include "marionette/srdf.hpp"
 
 #include <algorithm>
-#include <cctype>
 
 namespace marionette {
 
 namespace {
-
-std::string lowercase(const std::string& text)
-{
-    std::string out = text;
-    std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return out;
-}
-
-enum class Side { None, Left, Right };
-
-Side sideOf(const std::string& name)
-{
-    const std::string n = lowercase(name);
-    auto starts = [&](const char* prefix) { return n.rfind(prefix, 0) == 0; };
-    auto ends = [&](const char* suffix) {
-        const std::string s = suffix;
-        return n.size() > s.size() && n.compare(n.size() - s.size(), s.size(), s) == 0;
-    };
-    if (starts("l_") || starts("left") || ends("_l") || ends("_left"))
-        return Side::Left;
-    if (starts("r_") || starts("right") || ends("_r") || ends("_right"))
-        return Side::Right;
-    return Side::None;
-}
-
-// the first link whose name (without its side) is one of `words`, in the order of `words`
-int findPart(const Model& model, Side side, const std::vector<std::string>& words)
-{
-    for (const std::string& word : words)
-        for (int l = 0; l < model.linkCount(); ++l) {
-            const std::string name = lowercase(model.links[l].name);
-            if (sideOf(name) != side)
-                continue;
-            std::string bare = name;
-            for (const char* affix : {"l_", "r_", "left_", "right_", "left", "right"})
-                if (bare.rfind(affix, 0) == 0) {
-                    bare = bare.substr(std::string(affix).size());
-                    break;
-                }
-            for (const char* affix : {"_l", "_r", "_left", "_right"}) {
-                const std::string s = affix;
-                if (bare.size() > s.size() && bare.compare(bare.size() - s.size(), s.size(), s) == 0) {
-                    bare = bare.substr(0, bare.size() - s.size());
-                    break;
-                }
-            }
-            if (bare == word)
-                return l;
-        }
-    return -1;
-}
 
 double robotArmLength(const Model& model, const KinematicsData& data, int hand, int otherHand)
 {
@@ -91,23 +42,41 @@ double robotLegLength(const Model& model, const KinematicsData& data, int sole, 
 
 } // namespace
 
-RobotRoles robotRoles(const Model& model)
+BodyRoles bodyRoles(const Model& model, const RobotRoles& roles)
 {
-    RobotRoles roles;
-    const std::vector<std::string> feet = {"sole", "foot", "ankle"};
-    const std::vector<std::string> hands = {"hand", "wrist", "gripper", "palm"};
-    roles.leftFoot = findPart(model, Side::Left, feet);
-    roles.rightFoot = findPart(model, Side::Right, feet);
-    roles.leftHand = findPart(model, Side::Left, hands);
-    roles.rightHand = findPart(model, Side::Right, hands);
-    roles.head = findPart(model, Side::None, {"head"});
-    roles.trunk = findPart(model, Side::None, {"torso", "trunk", "chest", "base_link"});
-    if (roles.trunk < 0)
-        roles.trunk = 0;
-    return roles;
+    BodyRoles body;
+    auto footLink = [&](int index) { return index >= 0 && index < int(roles.feet.size()) ? roles.feet[index].link : -1; };
+    body.leftFoot = footLink(roles.leftFoot);
+    body.rightFoot = footLink(roles.rightFoot);
+    body.leftHand = roles.leftHand;
+    body.rightHand = roles.rightHand;
+    body.head = roles.head;
+    // the hands are seen from what both arms hang from: a chest moves them, as it does a person's
+    if (body.hasHands())
+        body.trunk = model.commonAncestor(body.leftHand, body.rightHand);
+    else
+        body.trunk = roles.trunk;
+    if (body.trunk < 0)
+        body.trunk = 0;
+    return body;
 }
 
-double legLength(const Model& model, const RobotRoles& roles)
+BodyRoles bodyRoles(const Model& model, const Srdf* srdf)
+{
+    RobotRoles roles = detectRoles(model);
+    if (srdf)
+        applySrdfRoles(model, *srdf, roles);
+    return bodyRoles(model, roles);
+}
+
+BodyRoles bodyRoles(const Model& model, const Project& project)
+{
+    if (auto saved = projectRoles(model, project))
+        return bodyRoles(model, saved.value());
+    return bodyRoles(model);
+}
+
+double legLength(const Model& model, const BodyRoles& roles)
 {
     if (!roles.hasFeet())
         return 0.0;
@@ -116,7 +85,7 @@ double legLength(const Model& model, const RobotRoles& roles)
     return 0.5 * (robotLegLength(model, data, roles.leftFoot, roles.rightFoot) + robotLegLength(model, data, roles.rightFoot, roles.leftFoot));
 }
 
-double armReach(const Model& model, const RobotRoles& roles)
+double armReach(const Model& model, const BodyRoles& roles)
 {
     if (!roles.hasHands())
         return 0.0;

@@ -25,6 +25,7 @@ private slots:
     void tooFastFailsThenFixTimingPasses();
     void badInputExitsTwo_data();
     void badInputExitsTwo();
+    void retargetTakesTheTargetsSrdf();
 };
 
 namespace {
@@ -190,6 +191,31 @@ void TestCliMotion::badInputExitsTwo()
     QCOMPARE(run.exitCode, 2);
     QVERIFY(run.out.isEmpty());
     QVERIFY2(QString::fromUtf8(run.err).contains(mention), run.err.constData());
+}
+
+void TestCliMotion::retargetTakesTheTargetsSrdf()
+{
+    // the hand-written biped's SRDF ends its left arm at the forearm: with --srdf, the kid's left
+    // hand goes to the forearm; without it (the URDF copied where no SRDF lies beside it), to the
+    // link the names suggest
+    QTemporaryDir dir;
+    const QString urdf = dir.filePath("biped.urdf");
+    QVERIFY(QFile::copy(QString::fromStdString(test::testDataPath("urdf/setup/biped.urdf")), urdf));
+    const QString srdf = QString::fromStdString(test::testDataPath("urdf/setup/biped.srdf"));
+    auto leftHandOf = [&](const QStringList& extra) {
+        const Run run = cli(QStringList{"retarget", sample("kid_squat.marionette"), "--robot", urdf, "-o", dir.filePath("out.marionette"), "--json"} + extra);
+        if (run.exitCode != 0)
+            return QString("exit %1: %2").arg(run.exitCode).arg(QString::fromUtf8(run.err));
+        return QJsonDocument::fromJson(run.out).object()["links"].toObject()["l_hand"].toString();
+    };
+    QCOMPARE(leftHandOf({}), QString("LeftHand"));
+    QCOMPARE(leftHandOf({"--srdf", srdf}), QString("LeftForeArm"));
+    // a missing SRDF is an error naming it, and nothing is written
+    QFile::remove(dir.filePath("out.marionette"));
+    const Run missing = cli({"retarget", sample("kid_squat.marionette"), "--robot", urdf, "-o", dir.filePath("out.marionette"), "--srdf", dir.filePath("none.srdf")});
+    QCOMPARE(missing.exitCode, 2);
+    QVERIFY2(QString::fromUtf8(missing.err).contains("none.srdf"), missing.err.constData());
+    QVERIFY(!QFile::exists(dir.filePath("out.marionette")));
 }
 
 QTEST_GUILESS_MAIN(TestCliMotion)

@@ -58,7 +58,7 @@ struct Paths {
 
 Paths pathsOf(const Model& model, const Project& project, const BakedClip& baked)
 {
-    const RobotRoles roles = robotRoles(model);
+    const BodyRoles roles = bodyRoles(model);
     const int anchor = model.findLink(project.anchorLink);
     const int other = anchor == roles.leftFoot ? roles.rightFoot : roles.leftFoot;
     Paths paths{Eigen::Matrix3Xd(3, baked.frameCount()), Eigen::Matrix3Xd(3, baked.frameCount()), Eigen::Matrix3Xd(3, baked.frameCount())};
@@ -81,7 +81,8 @@ void TestRetarget::rolesOfHumanoids_data()
     QTest::addColumn<QString>("expected"); // left foot, right foot, left hand, right hand, head, trunk
     QTest::newRow("kid") << "kid/kid.urdf" << false << "l_sole r_sole l_hand r_hand head torso";
     QTest::newRow("wolfgang") << wolfgang << true << "l_sole r_sole l_wrist r_wrist head torso";
-    QTest::newRow("icub") << icub << true << "l_sole r_sole l_hand r_hand head torso";
+    // the hands are seen from what both arms hang from: iCub's chest, above its three torso joints
+    QTest::newRow("icub") << icub << true << "l_sole r_sole l_hand r_hand head chest";
 }
 
 void TestRetarget::rolesOfHumanoids()
@@ -92,7 +93,7 @@ void TestRetarget::rolesOfHumanoids()
     if (shared && !requireSharedRobots())
         QSKIP("../shared/robots is absent");
     const auto model = loadQuietly(shared ? test::sharedRobotPath(robot) : test::robotPath(robot.toUtf8().constData()));
-    const RobotRoles roles = robotRoles(*model);
+    const BodyRoles roles = bodyRoles(*model);
     QVERIFY(roles.isHumanoid() && roles.head >= 0);
     QStringList found;
     for (const int link : {roles.leftFoot, roles.rightFoot, roles.leftHand, roles.rightHand, roles.head, roles.trunk})

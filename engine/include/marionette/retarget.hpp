@@ -15,6 +15,7 @@
 #include "marionette/model.hpp"
 #include "marionette/project.hpp"
 #include "marionette/result.hpp"
+#include "marionette/roles.hpp"
 
 #include <functional>
 #include <memory>
@@ -46,10 +47,12 @@ struct RetargetReport {
 // a key whose task misses its target by more is listed and its target moved to the reached one.
 // Fails when the source robot's hands or feet have no counterpart on the target. `progress`, when
 // given, is called after each key with (keys done, keys in all); answering false cancels.
+// The roles (roles.hpp) are the robot setup's: the source project's saved roles when it has them,
+// and `targetRoles` for the target (its setup's, with an SRDF's roles applied), detected when null.
 using ReuseProgress = std::function<bool(int done, int total)>;
 Result<Project> retargetProject(const Project& source, const Model& sourceModel, const std::shared_ptr<const Model>& target,
                                 const std::string& urdfPath, const std::string& projectPath, RetargetReport* report = nullptr,
-                                double tolerance = 1e-3, const ReuseProgress& progress = {});
+                                double tolerance = 1e-3, const ReuseProgress& progress = {}, const RobotRoles* targetRoles = nullptr);
 
 std::string retargetReportText(const RetargetReport& report);
 nlohmann::json retargetReportJson(const RetargetReport& report);

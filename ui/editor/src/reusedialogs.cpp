@@ -8,6 +8,8 @@
 #include <marionette/import.hpp>
 #include <marionette/mocap.hpp>
 #include <marionette/retarget.hpp>
+#include <marionette/setup.hpp>
+#include <marionette/srdf.hpp>
 #include <marionette/urdf.hpp>
 
 #include <QApplication>
@@ -154,8 +156,16 @@ QString retargetInteractively(QWidget* parent, const Document& current, const QS
                                                 auto loaded = loadUrdfFile(urdf, options);
                                                 if (!loaded)
                                                     return {loaded.error(), {}};
+                                                // the target's roles as its setup finds them, with the SRDF beside its URDF
+                                                RobotRoles roles = detectRoles(*loaded->model);
+                                                if (const std::string srdfPath = findSrdfBeside(urdf); !srdfPath.empty()) {
+                                                    auto srdf = readSrdfFile(srdfPath);
+                                                    if (!srdf)
+                                                        return {srdf.error(), {}};
+                                                    applySrdfRoles(*loaded->model, srdf.value(), roles);
+                                                }
                                                 RetargetReport report;
-                                                auto project = retargetProject(source, *sourceModel, loaded->model, urdf, out, &report, 1e-3, progress);
+                                                auto project = retargetProject(source, *sourceModel, loaded->model, urdf, out, &report, 1e-3, progress, &roles);
                                                 if (!project)
                                                     return {project.error(), {}};
                                                 if (auto error = saveProject(out, *loaded->model, project.value()))
