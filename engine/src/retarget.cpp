@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -190,6 +191,31 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
         return {0.0, 0.0};
     };
 
+    // A hand's target is carried over from its shoulder (the first link of its arm below what
+    // both arms hang from), not from where the hand is at the zero pose: zero poses differ
+    // (Wolfgang's forearms point forward, the kid's hang), and a wave overhead must stay overhead.
+    // The vector from the shoulder is scaled by arm reach and turned through the left soles'
+    // frames, which face forward with z up on every humanoid, whatever the axes of the trunks.
+    auto shoulderOf = [](const Model& model, const BodyRoles& roles, int hand) {
+        const int common = model.commonAncestor(roles.leftHand, roles.rightHand);
+        for (const int link : pathFromRoot(model, hand))
+            if (!model.isAncestorOrSelf(link, common) && model.isAncestorOrSelf(common, link))
+                return link;
+        return -1;
+    };
+    auto fromShoulder = [&](const Task& sourceTask, const Task& mappedTask, const Eigen::Vector3d& position) -> std::optional<Eigen::Vector3d> {
+        const bool hand = sourceTask.link == sr.leftHand || sourceTask.link == sr.rightHand;
+        const int sourceShoulder = hand ? shoulderOf(sourceModel, sr, sourceTask.link) : -1;
+        const int targetShoulder = hand ? shoulderOf(target, tr, mappedTask.link) : -1;
+        if (sourceShoulder < 0 || targetShoulder < 0)
+            return std::nullopt;
+        const Eigen::Isometry3d sourceBase = relativeTransform(sourceModel, sourceData, sr.leftFoot, sourceTask.base);
+        const Eigen::Isometry3d targetBase = relativeTransform(target, targetData, tr.leftFoot, mappedTask.base);
+        const Eigen::Vector3d s0 = relativeTransform(sourceModel, sourceData, sourceTask.base, sourceShoulder).translation();
+        const Eigen::Vector3d t0 = relativeTransform(target, targetData, mappedTask.base, targetShoulder).translation();
+        return t0 + targetBase.linear().transpose() * (report.armScale * (sourceBase.linear() * (position - s0)));
+    };
+
     // a source target carried over to the target robot
     auto carry = [&](const Task& sourceTask, const Task& mappedTask, const TaskTarget& from) {
         const auto s0 = sourceRest.find(sourceTask.id);
@@ -207,7 +233,12 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                 break;
             [[fallthrough]];
         }
-        case TaskKind::Position: to.position = t0->second.position + scale * (from.position - s0->second.position); break;
+        case TaskKind::Position:
+            if (const auto carried = fromShoulder(sourceTask, mappedTask, from.position))
+                to.position = *carried;
+            else
+                to.position = t0->second.position + scale * (from.position - s0->second.position);
+            break;
         case TaskKind::CenterOfMass: {
             to.position = t0->second.position + scale * (from.position - s0->second.position);
             const auto [sourceSpacing, targetSpacing] = spacing(sourceTask);

@@ -52,7 +52,9 @@ std::shared_ptr<const Model> loadQuietly(const std::string& path)
 }
 
 struct Paths {
-    Eigen::Matrix3Xd leftHand, rightHand; // in the trunk's frame, m
+    // in the trunk's frame, its axes turned onto the anchor sole's at the zero pose (forward, left,
+    // up on every humanoid: a trunk's own axes differ from robot to robot), m
+    Eigen::Matrix3Xd leftHand, rightHand;
     Eigen::Matrix3Xd otherFoot;           // the other sole in the anchor sole's frame, m
 };
 
@@ -63,10 +65,12 @@ Paths pathsOf(const Model& model, const Project& project, const BakedClip& baked
     const int other = anchor == roles.leftFoot ? roles.rightFoot : roles.leftFoot;
     Paths paths{Eigen::Matrix3Xd(3, baked.frameCount()), Eigen::Matrix3Xd(3, baked.frameCount()), Eigen::Matrix3Xd(3, baked.frameCount())};
     KinematicsData data(model);
+    forwardKinematics(model, data, model.clamp(Eigen::VectorXd::Zero(model.dofCount())));
+    const Eigen::Matrix3d aligned = relativeTransform(model, data, anchor, roles.trunk).linear();
     for (int f = 0; f < baked.frameCount(); ++f) {
         forwardKinematics(model, data, baked.positions.col(f));
-        paths.leftHand.col(f) = relativeTransform(model, data, roles.trunk, roles.leftHand).translation();
-        paths.rightHand.col(f) = relativeTransform(model, data, roles.trunk, roles.rightHand).translation();
+        paths.leftHand.col(f) = aligned * relativeTransform(model, data, roles.trunk, roles.leftHand).translation();
+        paths.rightHand.col(f) = aligned * relativeTransform(model, data, roles.trunk, roles.rightHand).translation();
         paths.otherFoot.col(f) = relativeTransform(model, data, anchor, other).translation();
     }
     return paths;
@@ -157,10 +161,7 @@ void TestRetarget::samplesOnOtherHumanoids()
             const Eigen::Vector3d b = (tp->col(f) - tp->col(0)) / report.targetArm;
             worst = std::max(worst, (a - b).norm());
         }
-    // known defect: the wave lifts the hand overhead, where zero-pose displacements scaled by arm
-    // reach leave the other robots' reach (0.72 on Wolfgang-OP, 0.95 on iCub); the kick and the squat pass
-    if (sample == "kid_wave")
-        QEXPECT_FAIL("", "the overhead wave is not yet carried over within 20 % of arm reach", Continue);
+    qInfo("%s: the hand paths differ by at most %.3g arm reach", qPrintable(sample), worst);
     QVERIFY2(worst <= 0.2, qPrintable(QString("hand paths differ by %1 arm reach").arg(worst)));
 }
 

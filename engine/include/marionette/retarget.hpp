@@ -8,7 +8,13 @@
 //   R'      = (R · R₀ᵀ) · R'₀                                orientations, turned as seen from the base
 //
 // with scale = leg length ratio for feet, trunk, head and centre of mass, arm reach ratio for the
-// hands. The centre of mass keeps its place between the feet: its sideways offset is a fraction of
+// hands. A hand's position is carried from its shoulder instead (zero poses differ: Wolfgang's
+// forearms point forward where the kid's hang), through the left soles' axes (forward, left, up on
+// every humanoid) since the trunks' own axes differ:
+//
+//   target' = shoulder' + scale · R'ᵀ R (target − shoulder)  R, R' the bases' axes in the left sole's at zero
+//
+// The centre of mass keeps its place between the feet: its sideways offset is a fraction of
 // the feet's spacing. Every key is re-solved on the new robot from the key before; a target it
 // cannot reach is replaced by what it reaches (the closest pose), and listed.
 
