@@ -5,6 +5,7 @@
 #include "documenthelpers.hpp"
 #include "testsupport.hpp"
 
+#include <marionette/editor/analysis.hpp>
 #include <marionette/editor/document.hpp>
 #include <marionette/editor/mainwindow.hpp>
 #include <marionette/editor/panels.hpp>
@@ -214,6 +215,8 @@ void TestEditor::dragPreviewRefinesWhenTheMouseRests()
 {
     Window w;
     QVERIFY(w.open(MainWindow::sampleProject()));
+    // the opening's background check done: its thread would slow the frames measured below
+    QVERIFY(w.window.analysis()->waitForCurrent());
     Document& document = w.document();
     Viewport& viewport = w.viewport();
     JointPanel& joints = *w.window.jointPanel();

@@ -24,6 +24,9 @@
 #include <QProgressBar>
 #include <QComboBox>
 #include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
 #include <QMenu>
 #include <QSettings>
@@ -48,6 +51,7 @@ private slots:
     void autoKeyAddsAKeyWhereTheUserPoses();
     void exportMatchesTheCommandLine();
     void feasibilityIsPaintedAndFixed();
+    void selfCollisionsArePaintedAsTheCommandLineFindsThem();
     void recoveryFileIsRestoredByTheNextWindow();
     void playbackLoopsAndPingPongs();
 };
@@ -436,6 +440,48 @@ void TestTimeline::feasibilityIsPaintedAndFixed()
     QVERIFY(verdict->text().contains(QStringLiteral("feasible")));
     document.undoStack()->undo();
     QCOMPARE(document.currentClip()->speed, speed);
+}
+
+void TestTimeline::selfCollisionsArePaintedAsTheCommandLineFindsThem()
+{
+    // a clip that passes the right arm through the torso: the timeline's check finds the same
+    // self-collisions as marionette-cli check (pair and frames), says so and paints them
+    const QString path = QString::fromStdString(test::testDataPath("projects/kid_arm_through_torso.marionette"));
+    Window w(path);
+    QVERIFY(w.opened);
+    ClipAnalysis& analysis = *w.window.analysis();
+    QVERIFY(analysis.waitForCurrent());
+    const auto result = analysis.latest();
+    QVERIFY2(result->error.empty(), result->error.c_str());
+    QVERIFY(result->report.collisionChecked);
+    QStringList editor;
+    const Violation* deepest = nullptr;
+    for (const Violation& v : result->report.violations)
+        if (v.kind == ViolationKind::SelfCollision) {
+            editor << QString("%1 %2-%3").arg(QString::fromStdString(v.subject)).arg(v.firstFrame).arg(v.lastFrame);
+            if (!deepest || v.worstValue < deepest->worstValue)
+                deepest = &v;
+        }
+    QVERIFY2(deepest, "the check found no self-collision");
+    const test::CliRun run = test::runCli({"check", path, "--json"});
+    QCOMPARE(run.exitCode, 1);
+    QStringList cli;
+    const QJsonObject report = QJsonDocument::fromJson(run.out).object();
+    const QJsonArray clips = report.contains("clips") ? report["clips"].toArray() : QJsonArray{report};
+    for (const QJsonValue violation : clips.first().toObject()["violations"].toArray())
+        if (violation["kind"].toString() == "self_collision")
+            cli << QString("%1 %2-%3").arg(violation["subject"].toString()).arg(violation["first_frame"].toInt()).arg(violation["last_frame"].toInt());
+    editor.sort();
+    cli.sort();
+    QCOMPARE(editor, cli);
+    // the verdict names it, and the band under the keys is red in the middle of the interval
+    auto* verdict = w.window.findChild<QLabel*>(QStringLiteral("feasibilityVerdict"));
+    QVERIFY(verdict->text().contains(QStringLiteral("violation")));
+    QVERIFY2(verdict->toolTip().contains(QStringLiteral("collide")), qPrintable(verdict->toolTip()));
+    TimelineView& view = w.timeline();
+    const double middle = 0.5 * (deepest->startTime + deepest->endTime) * result->baked.speed;
+    const QColor band = view.grab().toImage().pixelColor(int(std::lround(view.xOfTime(middle))), view.keyTrackY() + 19);
+    QVERIFY2(band.red() > 150 && band.green() < 120, qPrintable(QString("band colour %1").arg(band.name())));
 }
 
 void TestTimeline::recoveryFileIsRestoredByTheNextWindow()

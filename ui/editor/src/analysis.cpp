@@ -2,6 +2,9 @@
 
 #include "marionette/editor/document.hpp"
 
+#include <marionette/avoidance.hpp>
+#include <marionette/collision.hpp>
+#include <marionette/render/meshpoints.hpp>
 #include <marionette/solver.hpp>
 
 #include <QCoreApplication>
@@ -9,10 +12,48 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include <chrono>
+#include <mutex>
+#include <optional>
+#include <sstream>
 
 namespace marionette::editor {
 
-ClipAnalysis::ClipAnalysis(QObject* parent) : QObject(parent)
+// The self-collision model of the checks, built in the first worker that needs it and kept while
+// the robot and the project's collision settings stay the same (building samples a few thousand
+// configurations: about 60 ms on the bundled humanoid, more on a large robot).
+struct ClipAnalysis::Collisions {
+    std::mutex mutex;
+    std::string key;
+    std::shared_ptr<const CollisionModel> model; // null when the robot has no geometry to check
+    std::string error;
+
+    static std::string keyOf(const Model* model, const Project& project, const std::string& path)
+    {
+        std::ostringstream key;
+        key << model << '|' << path << '|' << project.collision.srdf;
+        for (const auto& pair : project.collision.pairs)
+            key << '|' << pair.first << '/' << pair.second << '=' << pair.enabled;
+        return key.str();
+    }
+
+    std::shared_ptr<const CollisionModel> get(const std::shared_ptr<const Model>& model, const Project& project, const std::string& path)
+    {
+        const std::string wanted = keyOf(model.get(), project, path);
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (wanted != key) {
+            key = wanted;
+            CollisionBuildOptions options;
+            options.readMesh = render::meshPointsReader();
+            std::vector<Warning> warnings; // the same warnings showed when the robot was opened
+            auto built = projectCollisionModel(project, *model, path, options, warnings);
+            this->model = built ? std::make_shared<const CollisionModel>(std::move(built.value())) : nullptr;
+            error = built ? std::string() : built.error().message();
+        }
+        return this->model;
+    }
+};
+
+ClipAnalysis::ClipAnalysis(QObject* parent) : QObject(parent), m_collisions(std::make_shared<Collisions>())
 {
     m_delay.setSingleShot(true);
     m_delay.setInterval(400);
@@ -77,19 +118,26 @@ void ClipAnalysis::runNow()
     const Project project = m_document->project();
     const Clip copy = *clip;
     const int revision = m_document->revision();
-    m_watcher.setFuture(QtConcurrent::run([project, model, copy, revision, cancel] {
+    const std::string path = m_document->filePath().toStdString();
+    auto collisions = m_collisions;
+    m_watcher.setFuture(QtConcurrent::run([project, model, copy, revision, cancel, path, collisions] {
         const auto start = std::chrono::steady_clock::now();
         auto result = std::make_shared<ClipAnalysisResult>();
         result->clipId = copy.id;
         result->revision = revision;
+        // as marionette-cli check: the project's collision model, and avoidance when it asks
+        const std::shared_ptr<const CollisionModel> collision = collisions->get(model, project, path);
         Solver solver(model);
+        std::optional<AvoidingSolver> avoiding;
+        if (collision && project.collision.avoid)
+            avoiding.emplace(model, collision, avoidanceSettingsOf(project));
         BakeOptions options;
         options.cancelled = [cancel] { return cancel->load(); };
-        auto baked = bakeClip(project, *model, copy, solverFunction(solver), options);
+        auto baked = bakeClip(project, *model, copy, avoiding ? avoidingSolverFunction(*avoiding) : solverFunction(solver), options);
         if (!baked) {
             result->error = baked.error().message();
         } else {
-            result->report = checkFeasibility(project, *model, baked.value());
+            result->report = checkFeasibility(project, *model, baked.value(), collision.get());
             result->baked = std::move(baked.value());
         }
         result->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

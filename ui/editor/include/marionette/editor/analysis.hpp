@@ -3,6 +3,9 @@
 // feasibility violations, the curve view draws its solved segments, the viewport its ghosts and
 // effector paths. A worker thread bakes a copy of the project, so the window never waits; a
 // result is tagged with the document revision it was made from, and a newer edit cancels it.
+// The check is `marionette-cli check`'s: self-collisions among the project's checked link pairs
+// included, and the clip baked with avoidance when the project asks for it, so that the verdict
+// the timeline shows is the one the command line and the export give.
 
 #include <marionette/bake.hpp>
 #include <marionette/feasibility.hpp>
@@ -63,6 +66,8 @@ private:
     std::shared_ptr<std::atomic<bool>> m_cancel;
     std::shared_ptr<const ClipAnalysisResult> m_latest;
     bool m_pending = false; // an edit came while the worker ran
+    struct Collisions;
+    std::shared_ptr<Collisions> m_collisions; // the self-collision model, built once per robot and settings
 };
 
 } // namespace marionette::editor
