@@ -48,6 +48,15 @@ render rhomboid robots/rhomboid/rhomboid.urdf --camera top
 # at its 30 frames per second)
 render kid-kick resources/projects/kid_kick.marionette --clip kick --frames 114:114 --camera -45,8,1.0
 
+# a motion carried over to another robot: the sample's wave at 2.2 s (frame 66 at its 30 frames
+# per second) on the kid, and retargeted onto the hand-written biped of the tests (its URDF copied
+# away from the SRDF beside it, whose left arm ends at the forearm), side by side
+cp tests/data/urdf/setup/biped.urdf "$scratch/biped.urdf"
+"$cli" retarget resources/projects/kid_wave.marionette --robot "$scratch/biped.urdf" -o "$scratch/wave-biped.marionette" >/dev/null 2>&1
+"$cli" render resources/projects/kid_wave.marionette --clip wave --frames 66:66 --size 480x540 --camera front -o "$scratch/wave-kid.png" >/dev/null
+"$cli" render "$scratch/wave-biped.marionette" --clip wave --frames 66:66 --size 480x540 --camera front -o "$scratch/wave-biped.png" >/dev/null
+convert "$scratch/wave-kid.png" "$scratch/wave-biped.png" +append -strip -define png:exclude-chunks=date,time "$out_dir/retarget-wave.png"
+
 # the editor on its bundled sample project
 "$editor" --screenshot "$out_dir/editor.png" --size 1280x800 resources/projects/kid_wave.marionette >/dev/null
 # the Robot setup dialog on the bundled humanoid fresh from its URDF
@@ -60,7 +69,7 @@ cp "$scratch/walk/03-key.png" "$out_dir/walk-key.png"
 cp "$scratch/walk/05-check.png" "$out_dir/walk-check.png"
 cp "$scratch/walk/06-export-dialog.png" "$out_dir/walk-export.png"
 
-for picture in kid-iso kid-front kid-pose arm7 rhomboid kid-kick editor robot-setup walk-drag walk-key walk-check walk-export; do
+for picture in kid-iso kid-front kid-pose arm7 rhomboid kid-kick retarget-wave editor robot-setup walk-drag walk-key walk-check walk-export; do
   file="$out_dir/$picture.png"
   [ -s "$file" ] || { echo "make-doc-pictures: $file was not written" >&2; exit 1; }
   echo "$file $(stat -c %s "$file")"
