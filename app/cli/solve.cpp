@@ -119,12 +119,8 @@ int runSolve(const Arguments& args)
         options.maxIterations = int(*iterations);
     // the stack's rest pose (where its author says the robot rests: the setup's targets are met
     // there), else the zero pose
-    Eigen::VectorXd seed = Eigen::VectorXd::Zero(model->dofCount());
-    for (const Task& task : document->stack.tasks)
-        if (task.enabled && task.kind == TaskKind::Posture && task.restPose.size() == model->dofCount()) {
-            seed = model->clamp(task.restPose);
-            break;
-        }
+    const Task* rest = document->stack.restPoseTask(model->dofCount());
+    Eigen::VectorXd seed = rest ? model->clamp(rest->restPose) : Eigen::VectorXd::Zero(model->dofCount());
     if (const auto from = parser.value("--from")) {
         const auto pose = readPose(*model, *from);
         if (!pose) {

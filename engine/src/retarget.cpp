@@ -196,13 +196,6 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
     // (Wolfgang's forearms point forward, the kid's hang), and a wave overhead must stay overhead.
     // The vector from the shoulder is scaled by arm reach and turned through the left soles'
     // frames, which face forward with z up on every humanoid, whatever the axes of the trunks.
-    auto shoulderOf = [](const Model& model, const BodyRoles& roles, int hand) {
-        const int common = model.commonAncestor(roles.leftHand, roles.rightHand);
-        for (const int link : pathFromRoot(model, hand))
-            if (!model.isAncestorOrSelf(link, common) && model.isAncestorOrSelf(common, link))
-                return link;
-        return -1;
-    };
     auto fromShoulder = [&](const Task& sourceTask, const Task& mappedTask, const Eigen::Vector3d& position) -> std::optional<Eigen::Vector3d> {
         const bool hand = sourceTask.link == sr.leftHand || sourceTask.link == sr.rightHand;
         const int sourceShoulder = hand ? shoulderOf(sourceModel, sr, sourceTask.link) : -1;

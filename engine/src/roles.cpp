@@ -13,19 +13,12 @@ namespace marionette {
 
 namespace {
 
-double robotArmLength(const Model& model, const KinematicsData& data, int hand, int otherHand)
+// the segments from the shoulder down to the hand, summed
+double robotArmLength(const Model& model, const KinematicsData& data, const BodyRoles& roles, int hand)
 {
-    const int common = model.commonAncestor(hand, otherHand);
-    const std::vector<int> path = pathFromRoot(model, hand);
     double length = 0.0;
-    bool belowShoulder = false;
-    for (std::size_t k = 0; k < path.size(); ++k) {
-        if (!model.isAncestorOrSelf(path[k], common) && model.isAncestorOrSelf(common, path[k])) {
-            if (belowShoulder)
-                length += data.linkInParent[path[k]].translation().norm();
-            belowShoulder = true;
-        }
-    }
+    for (int link = hand, shoulder = shoulderOf(model, roles, hand); shoulder >= 0 && link != shoulder; link = model.links[link].parentLink)
+        length += data.linkInParent[link].translation().norm();
     return length;
 }
 
@@ -91,7 +84,18 @@ double armReach(const Model& model, const BodyRoles& roles)
         return 0.0;
     KinematicsData data(model);
     forwardKinematics(model, data, model.clamp(Eigen::VectorXd::Zero(model.dofCount())));
-    return 0.5 * (robotArmLength(model, data, roles.leftHand, roles.rightHand) + robotArmLength(model, data, roles.rightHand, roles.leftHand));
+    return 0.5 * (robotArmLength(model, data, roles, roles.leftHand) + robotArmLength(model, data, roles, roles.rightHand));
+}
+
+int shoulderOf(const Model& model, const BodyRoles& roles, int hand)
+{
+    if (!roles.hasHands())
+        return -1;
+    const int common = model.commonAncestor(roles.leftHand, roles.rightHand);
+    for (const int link : pathFromRoot(model, hand))
+        if (!model.isAncestorOrSelf(link, common) && model.isAncestorOrSelf(common, link))
+            return link;
+    return -1;
 }
 
 std::vector<int> pathFromRoot(const Model& model, int link)

@@ -318,6 +318,14 @@ Task* TaskStack::find(const std::string& id)
     return nullptr;
 }
 
+const Task* TaskStack::restPoseTask(int dofCount) const
+{
+    for (const Task& task : tasks)
+        if (task.enabled && task.kind == TaskKind::Posture && task.restPose.size() == dofCount)
+            return &task;
+    return nullptr;
+}
+
 const Task* TaskStack::find(const std::string& id) const
 {
     for (const Task& task : tasks)

@@ -40,6 +40,10 @@ BodyRoles bodyRoles(const Model& model, const Project& project);
 double legLength(const Model& model, const BodyRoles& roles);
 double armReach(const Model& model, const BodyRoles& roles);
 
+// The shoulder of a hand's arm: the first link on the way from what both arms hang from to the
+// hand (`hand` is roles.leftHand or roles.rightHand), -1 without both hands.
+int shoulderOf(const Model& model, const BodyRoles& roles, int hand);
+
 // Links from the root to `link`, both included.
 std::vector<int> pathFromRoot(const Model& model, int link);
 

@@ -109,6 +109,9 @@ struct TaskStack {
 
     Task* find(const std::string& id);
     const Task* find(const std::string& id) const;
+    // The rest pose: the first enabled posture task with one value per degree of freedom
+    // (`dofCount`), or null.
+    const Task* restPoseTask(int dofCount) const;
 };
 
 // Loop-closure tasks for every closing_<name>_1 / closing_<name>_2 pair of the model, with the

@@ -27,10 +27,10 @@ struct ClipAnalysis::Collisions {
     std::shared_ptr<const CollisionModel> model; // null when the robot has no geometry to check
     std::string error;
 
-    static std::string keyOf(const Model* model, const Project& project, const std::string& path)
+    static std::string keyOf(const Project& project, const std::string& path)
     {
         std::ostringstream key;
-        key << model << '|' << path << '|' << project.collision.srdf;
+        key << path << '|' << project.collision.srdf;
         for (const auto& pair : project.collision.pairs)
             key << '|' << pair.first << '/' << pair.second << '=' << pair.enabled;
         return key.str();
@@ -38,7 +38,7 @@ struct ClipAnalysis::Collisions {
 
     std::shared_ptr<const CollisionModel> get(const std::shared_ptr<const Model>& model, const Project& project, const std::string& path)
     {
-        const std::string wanted = keyOf(model.get(), project, path);
+        const std::string wanted = keyOf(project, path);
         const std::lock_guard<std::mutex> lock(mutex);
         if (wanted != key) {
             key = wanted;
@@ -76,6 +76,7 @@ void ClipAnalysis::setDocument(Document* document)
         *m_cancel = true;
     m_watcher.waitForFinished();
     m_document = document;
+    m_collisions = std::make_shared<Collisions>(); // another robot: built anew by the next check
     m_latest.reset();
     m_pending = false;
     emit finished();

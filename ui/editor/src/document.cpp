@@ -162,12 +162,8 @@ Document::Document(LoadedProject loaded, QString path)
     const Model& model = *m_model;
     // the pose the editor showed when the project was saved, else the first key, else the rest pose
     // (a robot fresh from its URDF starts in the setup's ready pose), else zero
-    m_q = model.clamp(Eigen::VectorXd::Zero(model.dofCount()));
-    for (const Task& task : m_project.stack.stack.tasks)
-        if (task.enabled && task.kind == TaskKind::Posture && task.restPose.size() == model.dofCount()) {
-            m_q = task.restPose;
-            break;
-        }
+    const Task* rest = m_project.stack.stack.restPoseTask(model.dofCount());
+    m_q = rest ? rest->restPose : model.clamp(Eigen::VectorXd::Zero(model.dofCount()));
     if (!m_project.clips.empty() && !m_project.clips.front().keyframes.empty() &&
         m_project.clips.front().keyframes.front().q.size() == model.dofCount())
         m_q = m_project.clips.front().keyframes.front().q;

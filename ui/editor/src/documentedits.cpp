@@ -502,10 +502,8 @@ double Document::restTarget(int dof) const
 {
     if (dof < 0 || dof >= m_model->dofCount())
         return std::numeric_limits<double>::quiet_NaN();
-    for (const Task& task : m_shown.tasks)
-        if (task.kind == TaskKind::Posture && task.enabled && task.restPose.size() == m_model->dofCount())
-            return task.restPose[dof];
-    return std::numeric_limits<double>::quiet_NaN();
+    const Task* rest = m_shown.restPoseTask(m_model->dofCount());
+    return rest ? rest->restPose[dof] : std::numeric_limits<double>::quiet_NaN();
 }
 
 void Document::setSoftLimits(int dof, double lower, double upper)

@@ -74,11 +74,9 @@ void MainWindow::resetPose(bool restPose)
         return;
     const Model& model = m_document->model();
     Eigen::VectorXd q = model.clamp(Eigen::VectorXd::Zero(model.dofCount()));
-    if (restPose) {
-        for (const Task& task : m_document->stack().tasks)
-            if (task.kind == TaskKind::Posture && task.restPose.size() == model.dofCount())
-                q = task.restPose;
-    }
+    if (restPose)
+        if (const Task* rest = m_document->stack().restPoseTask(model.dofCount()))
+            q = rest->restPose;
     m_document->setPose(q, restPose ? tr("Reset to rest pose") : tr("Reset to zero pose"));
 }
 
