@@ -24,9 +24,11 @@
 //       Gauss–Newton step of those levels is applied at the trial point first (restoration);
 //     a level converging linearly (a non-zero residual on a curved nullspace) is first offered
 //       the extrapolated step α = 1 / (1 − ρ), ρ the signed ratio of its last two steps.
-// Stops when every task is within tolerance, or at the iteration or time budget, or when no
-// level's extrapolated distance to its optimum exceeds half the tolerance (closest reachable, or
-// limited by joint limits when joints were clamped). Before that last stop, a level that still
+// Stops when every task is within tolerance, or at the iteration or time budget, or when the
+// iteration has settled (closest reachable, or limited by joint limits when joints were clamped):
+// no level's extrapolated distance to its optimum exceeds half the tolerance, and ten iterations
+// in a row moved no joint by more than 1e-10 (or two in a row moved nothing at all, and the next
+// would repeat them), so that what is returned is a fixed point of the iteration. Before that last stop, a level that still
 // has an error and whose J N has lost rank (fewer independent directions than its rows and the
 // joints the levels above leave free: a stretched arm) may sit on a saddle where its gradient
 // vanishes; it is nudged once per solve by 0.05 rad along a fixed direction projected into the
@@ -74,6 +76,11 @@ constexpr double kPrioritySlack = 1e-10;    // growth a lower level may cause in
 constexpr int kHalvings = 10;               // step-size control: α down to 2⁻¹⁰
 constexpr int kRestorationSweeps = 2;
 constexpr double kNoiseFloor = 1e-12;       // a residual this small is rounding: no step is tried
+// settling: short of convergence, the solve stops only after kQuietIterations iterations in a row
+// of which none moved a joint by more than kQuietMotion (rad or m), so that what it returns is a
+// fixed point of the iteration: the last ten iterations moved it by less than 1e-9
+constexpr int kQuietIterations = 10;
+constexpr double kQuietMotion = 1e-10;
 
 // Scale. The dense decompositions of a level with r rows over n degrees of freedom cost about
 // r n min(r, n) multiply-adds and r n doubles: a rest pose over thousands of joints needs
@@ -187,7 +194,7 @@ struct Solver::Workspace {
     explicit Workspace(const Model& model) : kin(model), n(model.dofCount())
     {
         autoLoops = loopClosureTasks(model, Eigen::VectorXd::Zero(n));
-        for (auto* v : {&q, &qTrial, &dq, &dqRestore, &d, &x, &xh, &v, &scaleBase, &scaleCur, &lower, &upper})
+        for (auto* v : {&q, &qTrial, &qStart, &dq, &dqRestore, &d, &x, &xh, &v, &scaleBase, &scaleCur, &lower, &upper})
             v->resize(n);
     }
 
@@ -284,7 +291,7 @@ struct Solver::Workspace {
     int jacobiansValid = -1; // levels whose Jacobians are computed at the current kinematics
     Eigen::MatrixXd jraw, js;
     Eigen::VectorXd e;
-    Eigen::VectorXd q, qTrial, dq, dqRestore, d, x, xh, v, scaleBase, scaleCur, lower, upper;
+    Eigen::VectorXd q, qTrial, qStart, dq, dqRestore, d, x, xh, v, scaleBase, scaleCur, lower, upper;
     // the time budget: no costly pass starts that would not end before the deadline
     bool timed = false;
     std::chrono::steady_clock::time_point deadline;
@@ -827,6 +834,8 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         forwardKinematics(model, w.kin, w.q);
 
     int iterations = 0;
+    int quiet = 0;      // iterations in a row that moved no joint by more than kQuietMotion
+    bool still = false; // the last iteration moved nothing
     while (lastGroup >= 0) {
         if (allConverged()) {
             result.status = SolveStatus::Converged;
@@ -838,6 +847,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             break;
         }
         ++iterations;
+        w.qStart = w.q;
         bool limitsActive = false;
         bool improving = false;
         for (int k = 0; k <= lastGroup; ++k) {
@@ -907,7 +917,12 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         // singular configuration (its J N has lost rank, as a stretched arm's does) may sit on a
         // saddle where its gradient vanishes: it is nudged once along the directions it cannot see
         // at first order, and the solve goes on when that lowers it
-        if (!improving && !allConverged()) {
+        // an iteration that moved nothing at all after another that did not either repeats itself:
+        // the configuration is a fixed point of the iteration without waiting for the count
+        const double motion = (w.q - w.qStart).lpNorm<Eigen::Infinity>();
+        quiet = motion == 0.0 && still ? kQuietIterations : motion < kQuietMotion ? quiet + 1 : 0;
+        still = motion == 0.0;
+        if (!improving && quiet >= kQuietIterations && !allConverged()) {
             bool escaped = false;
             for (int k = 0; k <= lastGroup && !escaped; ++k) {
                 Workspace::Group& group = w.groups[k];
@@ -929,6 +944,8 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             if (escaped) {
                 for (auto& group : w.groups)
                     group.lastPredicted = 0.0;
+                quiet = 0;
+                still = false;
                 continue;
             }
             result.status = limitsActive ? SolveStatus::LimitedByJointLimits : SolveStatus::ClosestReachable;

@@ -2,8 +2,8 @@
 // Random hand targets for a humanoid's default whole-body stack (4 levels: the right sole's pose
 // pinned in the left sole's frame | centre of mass x/y where it is at the start | one hand's
 // position | rest pose), solved from the start pose, and what a user would notice of each solve:
-// its iterations and status, whether it settled (the last 10 iterations moved the configuration
-// by less than 1e-9), whether a level ended worse than it started, whether a level ended where a
+// its iterations and status, whether it settled (10 more iterations from where it stopped move
+// the configuration by less than 1e-9), whether a level ended worse than it started, whether a level ended where a
 // step allowed by the levels above still lowers it. Used by tests/bench/bench_reach.
 // Lengths in metres in the left sole's frame, angles in radians.
 
@@ -130,7 +130,7 @@ struct SweepCase {
     SolveStatus status = SolveStatus::Converged;
     int iterations = 0;
     double timeMs = 0.0;
-    double lastMotion = 0.0;   // max |Δq| over the last 10 iterations (rad or m)
+    double lastMotion = 0.0;   // max |Δq| over 10 more iterations from the end (rad or m)
     bool settled = true;       // converged, or lastMotion < 1e-9
     int worseLevel = 0;        // a level that ended worse than it started while no level above improved; 0 if none
     int descentLevel = 0;      // a level a step allowed by the levels above still lowers; 0 if none
@@ -209,11 +209,11 @@ inline SweepCase sweepCase(Solver& solver, const Model& model, const Humanoid& r
     for (const TaskReport& task : result->tasks)
         if (task.id == "hand")
             out.handResidual = task.residual;
-    // the same solve stopped 10 iterations earlier: the solver is deterministic
-    SolverOptions earlier = options;
-    earlier.maxIterations = std::max(0, result->iterations - 10);
-    const auto before = solver.solve(stack, start, earlier);
-    out.lastMotion = before.ok() ? (result->q - before->q).lpNorm<Eigen::Infinity>() : INFINITY;
+    // 10 more iterations from where the solve stopped: a settled solve returns a fixed point
+    SolverOptions further = options;
+    further.maxIterations = 10;
+    const auto after = solver.solve(stack, result->q, further);
+    out.lastMotion = after.ok() ? (after->q - result->q).lpNorm<Eigen::Infinity>() : INFINITY;
     out.settled = result->status == SolveStatus::Converged || out.lastMotion < 1e-9;
     bool aboveImproved = false;
     for (int level = 1; level <= 4; ++level) {
