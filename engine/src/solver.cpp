@@ -81,6 +81,10 @@ constexpr double kNoiseFloor = 1e-12;       // a residual this small is rounding
 // fixed point of the iteration: the last ten iterations moved it by less than 1e-9
 constexpr int kQuietIterations = 10;
 constexpr double kQuietMotion = 1e-10;
+// a step whose first-order gain is below this fraction of ½‖e‖² is not tried: a relative
+// tolerance on the decrease (far below MINPACK's default of 1.5e-8), under which the line search
+// would only measure rounding
+constexpr double kNoiseGain = 1e-12;
 
 // Scale. The dense decompositions of a level with r rows over n degrees of freedom cost about
 // r n min(r, n) multiply-adds and r n doubles: a rest pose over thousands of joints needs
@@ -849,6 +853,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         ++iterations;
         w.qStart = w.q;
         bool limitsActive = false;
+        bool stepped = false; // some level had a step worth trying
         bool improving = false;
         for (int k = 0; k <= lastGroup; ++k) {
             Workspace::Group& group = w.groups[k];
@@ -876,7 +881,10 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             const double modelCurvature = group.u.squaredNorm();
             bool accepted = false;
             double alpha = boost;
-            const bool worthStep = w.dq.lpNorm<Eigen::Infinity>() > 1e-15;
+            // a step whose first-order gain is below kNoiseGain of ½‖e‖²: the level is stationary
+            // and is not moved
+            const bool worthStep = w.dq.lpNorm<Eigen::Infinity>() > 1e-15 && modelSlope > kNoiseGain * before * before;
+            stepped |= worthStep;
             if (worthStep) {
                 for (int trial = 0; trial <= kHalvings + 1 && !accepted; ++trial) {
                     w.qTrial = w.q + alpha * w.dq;
@@ -917,14 +925,16 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         // singular configuration (its J N has lost rank, as a stretched arm's does) may sit on a
         // saddle where its gradient vanishes: it is nudged once along the directions it cannot see
         // at first order, and the solve goes on when that lowers it
-        // an iteration that moved nothing at all after another that did not either repeats itself:
-        // the configuration is a fixed point of the iteration without waiting for the count
+        // an iteration in which no level had a step worth trying, or one that moved nothing at all
+        // after another that did not either, repeats itself: the configuration is a fixed point of
+        // the iteration without waiting for the count
         const double motion = (w.q - w.qStart).lpNorm<Eigen::Infinity>();
-        quiet = motion == 0.0 && still ? kQuietIterations : motion < kQuietMotion ? quiet + 1 : 0;
+        quiet = !stepped || (motion == 0.0 && still) ? kQuietIterations : motion < kQuietMotion ? quiet + 1 : 0;
         still = motion == 0.0;
         if (!improving && quiet >= kQuietIterations && !allConverged()) {
+            // the nudge counts as an iteration: a solve with none left returns where it settled
             bool escaped = false;
-            for (int k = 0; k <= lastGroup && !escaped; ++k) {
+            for (int k = 0; k <= lastGroup && !escaped && iterations < options.maxIterations; ++k) {
                 Workspace::Group& group = w.groups[k];
                 if (group.escaped || !w.levelHasError(k, options.tolerance) || group.residual <= kNoiseFloor)
                     continue;
@@ -942,6 +952,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                 break;
             }
             if (escaped) {
+                ++iterations;
                 for (auto& group : w.groups)
                     group.lastPredicted = 0.0;
                 quiet = 0;

@@ -76,12 +76,14 @@ bool insideLimits(const Eigen::VectorXd& q, const Eigen::VectorXd& lower, const 
 
 // max |Δq| of the last 10 iterations of a solve (the solver is deterministic: the same solve
 // stopped 10 iterations earlier)
-double lastTenIterationsMotion(Solver& solver, const TaskStack& stack, const Eigen::VectorXd& seed, const SolveResult& result)
+// how far 10 more iterations from where a solve stopped move a joint (rad or m): a settled solve
+// returns a fixed point
+double nextTenIterationsMotion(Solver& solver, const TaskStack& stack, const SolveResult& result)
 {
-    SolverOptions earlier;
-    earlier.maxIterations = std::max(0, result.iterations - 10);
-    const auto before = solver.solve(stack, seed, earlier);
-    return before.ok() ? (result.q - before->q).lpNorm<Eigen::Infinity>() : INFINITY;
+    SolverOptions further;
+    further.maxIterations = 10;
+    const auto after = solver.solve(stack, result.q, further);
+    return after.ok() ? (after->q - result.q).lpNorm<Eigen::Infinity>() : INFINITY;
 }
 
 // the stacked weighted Jacobian and error of the enabled tasks of one level at q
@@ -619,7 +621,7 @@ void TestSolver::singularZeroPoseReachesTheOptimum()
     const Eigen::Vector3d tip = linkPosition(*model, result->q, finger);
     QVERIFY2((tip - Eigen::Vector3d(2.0, 0.0, 0.0)).norm() < 1e-6, qPrintable(QString("finger at %1 %2").arg(tip.x()).arg(tip.y())));
     QVERIFY(std::abs(result->tasks[1].residual - 1.0) < 1e-6);
-    qInfo("%d iterations, the last 10 moved a joint by %.1e rad", result->iterations, lastTenIterationsMotion(solver, stack, zero, *result));
+    qInfo("%d iterations, 10 more move a joint by %.1e rad", result->iterations, nextTenIterationsMotion(solver, stack, *result));
 }
 
 void TestSolver::rhomboidJustOutOfReachSettles()
@@ -644,8 +646,8 @@ void TestSolver::rhomboidJustOutOfReachSettles()
     QVERIFY2(result->status == SolveStatus::ClosestReachable, toString(result->status).data());
     QVERIFY2(std::abs(result->tasks[1].residual - 0.0033) < 1e-6, qPrintable(QString("%1 m short").arg(result->tasks[1].residual)));
     QVERIFY(result->tasks[0].residual < 1e-9); // the loop stays closed
-    const double motion = lastTenIterationsMotion(solver, stack, zero, *result);
-    QVERIFY2(motion < 1e-9, qPrintable(QString("the last 10 iterations moved a joint by %1 rad").arg(motion)));
+    const double motion = nextTenIterationsMotion(solver, stack, *result);
+    QVERIFY2(motion < 1e-9, qPrintable(QString("10 more iterations moved a joint by %1 rad").arg(motion)));
     qInfo("rhomboid 3.3 mm out of reach: %d iterations", result->iterations);
 }
 
