@@ -71,8 +71,13 @@ Result<SolveResult> AvoidingSolver::solve(const TaskStack& stack, const Eigen::V
     std::vector<int> constrained; // pair indices with a constraint
     m_closest = ClosestPair{};
     Result<SolveResult> solved = Error{"", "", "no solve was made"};
+    // the constraints are linearised at each round's solution: a level's Newton steps, which
+    // follow the curvature of its Lagrangian much further, would slide the links along the
+    // constraints' planes into contacts the next round has to catch, and the rounds run out
+    SolverOptions gaussNewton = options;
+    gaussNewton.newtonSteps = false;
     for (int round = 0; round < m_settings.maxRounds; ++round) {
-        solved = m_solver.solve(round == 0 ? stack : m_stack, seed, options);
+        solved = m_solver.solve(round == 0 ? stack : m_stack, seed, gaussNewton);
         ++m_closest.rounds;
         if (!solved)
             return solved;

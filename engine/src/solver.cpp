@@ -23,7 +23,14 @@
 //       when the second-order drift of a large step breaks the levels above, a stacked
 //       Gauss–Newton step of those levels is applied at the trial point first (restoration);
 //     a level converging linearly (a non-zero residual on a curved nullspace) is first offered
-//       the extrapolated step α = 1 / (1 − ρ), ρ the signed ratio of its last two steps.
+//       the extrapolated step α = 1 / (1 − ρ), ρ the signed ratio of its last two steps;
+//     a level with a non-linear task whose residual fell by less than 10 % in three iterations in
+//       a row (out of reach, or an optimum at a singularity: the second-order term Gauss–Newton
+//       leaves out is as large as JᵀJ there) takes Newton steps instead: the Hessian of its
+//       Lagrangian ½‖e‖² + λᵀc (the levels above held, λ their least-squares multipliers) by
+//       forward differences of the gradient, (N H N + μI) v = N Jᵀe with a Levenberg–Marquardt μ
+//       (Nielsen's update), the reduced-Hessian step of SQP (Nocedal & Wright, ch. 18); a Newton
+//       step the step-size control rejects returns the level to Gauss–Newton.
 // Stops when every task is within tolerance, or at the iteration or time budget, or when the
 // iteration has settled (closest reachable, or limited by joint limits when joints were clamped):
 // no level's extrapolated distance to its optimum exceeds half the tolerance, and ten iterations
@@ -36,8 +43,8 @@
 // levels above, and the nudge is kept (and the solve goes on) when the level falls by more than
 // a relative 1e-9 — a deterministic restart confined to what the first-order model cannot see.
 //
-// Not solved: whole-body stacks whose target is out of reach may still spend the budget while
-// the rest pose keeps moving (measured by tests/bench/bench_reach; docs/developer-guide.md).
+// Not solved: some whole-body stacks whose target is far out of reach still spend the budget
+// (measured by tests/bench/bench_reach; docs/developer-guide.md).
 
 #include "marionette/solver.hpp"
 
@@ -85,6 +92,13 @@ constexpr double kQuietMotion = 1e-10;
 // tolerance on the decrease (far below MINPACK's default of 1.5e-8), under which the line search
 // would only measure rounding
 constexpr double kNoiseGain = 1e-12;
+// the Newton step with a finite-difference Hessian of the level's Lagrangian is kept for robots up
+// to this many degrees of freedom (one kinematics pass per joint and step)
+constexpr int kNewtonMaxDof = 80;
+// a level whose residual fell by less than this fraction in kSlowIterations iterations in a row
+// converges linearly (a singular or out-of-reach optimum): it switches to the Newton step
+constexpr double kSlowReduction = 0.1;
+constexpr int kSlowIterations = 3;
 
 // Scale. The dense decompositions of a level with r rows over n degrees of freedom cost about
 // r n min(r, n) multiply-adds and r n doubles: a rest pose over thousands of joints needs
@@ -242,6 +256,19 @@ struct Solver::Workspace {
         Svd svdFree; // of J F
         Eigen::VectorXd tf, cf, work; // nullity
         double passCost = 0.0; // multiply-adds of one pass of levelStep
+        // Newton's step for a level that converges linearly: the Hessian H of its Lagrangian
+        // ½‖e‖² + λᵀc (c the levels above, λ their multipliers) by finite differences of the
+        // gradient, and the Levenberg–Marquardt damping μ of the step, adapted to the ratio of
+        // realised to predicted reduction (Nielsen 1999)
+        bool newtonAllowed = false;   // allocated: the robot is small enough
+        bool newtonOn = false;        // the level converges slowly: its steps use H
+        int slow = 0;                 // iterations in a row with less than kSlowReduction
+        bool usedNewton = false;      // the last step came from Newton's model
+        double mu = 0.0, nu = 2.0;
+        double modelGain = 0.0;       // reduction of ½‖e‖² the model promises for the full step
+        Eigen::MatrixXd hessian, nproj, hess, hessTmp, cinv;
+        Eigen::LLT<Eigen::MatrixXd> hllt;
+        Eigen::VectorXd grad0, gradI, lam, bvec, hz;
 
         static int nullityOf(int m, int r, int n) { return m > 0 && n - m > 0 && n - m < r ? n - m : 0; }
 
@@ -282,6 +309,25 @@ struct Solver::Workspace {
                 for (auto* vec : {&tf, &cf, &work})
                     vec->resize(nullity);
             }
+            newtonAllowed = n <= kNewtonMaxDof;
+            if (newtonAllowed) {
+                for (auto* mat : {&hessian, &nproj, &hess, &hessTmp})
+                    mat->resize(n, n);
+                cinv.resize(m, n);
+                hllt = Eigen::LLT<Eigen::MatrixXd>(n);
+                for (auto* vec : {&grad0, &gradI, &bvec, &hz})
+                    vec->resize(n);
+                lam.resize(m);
+            }
+        }
+
+        void resetNewton()
+        {
+            newtonOn = false;
+            slow = 0;
+            usedNewton = false;
+            mu = 0.0;
+            nu = 2.0;
         }
     };
 
@@ -300,6 +346,7 @@ struct Solver::Workspace {
     bool timed = false;
     std::chrono::steady_clock::time_point deadline;
     bool outOfTime = false;
+    bool gaussNewtonOnly = false; // levelStep leaves Newton's model out
     std::string overrun; // what did not fit in the budget, for the result's note
 
     bool passFits(const Group& g)
@@ -319,9 +366,21 @@ struct Solver::Workspace {
     void evaluate(const Model& model, const Eigen::VectorXd& config, int lastGroup);
     void jacobians(const Model& model, int lastGroup);
     bool levelStep(int k, const Eigen::VectorXd& config, Eigen::VectorXd& step);
+    void lagrangianGradient(int k, Eigen::VectorXd& out);
+    void lagrangianHessian(const Model& model, int k, int lastGroup);
+    void newtonStep(Group& g, const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& jk);
     bool freeSubspace(Group& g, const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& jk);
     bool higherLevelsWorse(int k) const;
     bool levelHasError(int k, double tolerance) const;
+    // whether level k has a task whose error is not linear in the joints (Gauss–Newton is exact
+    // for a rest pose or a joint value)
+    bool nonlinearLevel(int k) const
+    {
+        for (const Item& item : items)
+            if (item.group == k && item.task->kind != TaskKind::Posture && item.task->kind != TaskKind::JointValue)
+                return true;
+        return false;
+    }
     bool rankDeficient(int k) const;
     bool escape(const Model& model, int k, int lastGroup);
     bool higherLevelImproved(int k) const;
@@ -497,6 +556,89 @@ void Solver::Workspace::restore(const Model& model, int k, int lastGroup)
     }
 }
 
+// ∇L = −Jᵀe + Cᵀλ of level k at the current kinematics (Jacobians of the levels 0..k computed),
+// with the multipliers g.lam of the levels above held fixed
+void Solver::Workspace::lagrangianGradient(int k, Eigen::VectorXd& out)
+{
+    Group& g = groups[k];
+    const int m = g.row0, r = g.rows;
+    out.noalias() = jraw.middleRows(m, r).transpose() * e.segment(m, r);
+    out = -out;
+    if (m > 0)
+        out.noalias() += jraw.topRows(m).transpose() * g.lam;
+}
+
+// Level k's Lagrangian Hessian at q by forward differences of its gradient, one joint at a time
+// (h = 1e-6 rad or m), symmetrised; the multipliers λ = (C Cᵀ + εI)⁻¹ C Jᵀ e at q. Leaves the
+// kinematics, errors and Jacobians of the levels 0..k at q as they were.
+void Solver::Workspace::lagrangianHessian(const Model& model, int k, int lastGroup)
+{
+    Group& g = groups[k];
+    const int m = g.row0, r = g.rows;
+    constexpr double h = 1e-6;
+    if (m > 0) {
+        const auto c = jraw.topRows(m);
+        g.gram.noalias() = c * c.transpose();
+        g.gram.diagonal().array() += kNullspaceDamping;
+        g.llt.compute(g.gram);
+        g.hz.noalias() = jraw.middleRows(m, r).transpose() * e.segment(m, r);
+        g.lam.noalias() = c * g.hz;
+        g.llt.solveInPlace(g.lam);
+    }
+    lagrangianGradient(k, g.grad0);
+    g.hessian.setZero();
+    for (int i = 0; i < n; ++i) {
+        if (scaleBase[i] == 0.0)
+            continue;
+        qTrial = q;
+        const double step = qTrial[i] + h <= upper[i] ? h : -h;
+        qTrial[i] += step;
+        evaluate(model, qTrial, k);
+        jacobians(model, k);
+        lagrangianGradient(k, g.gradI);
+        g.hessian.col(i) = (g.gradI - g.grad0) / step;
+    }
+    g.hess = g.hessian.transpose();
+    g.hessian = 0.5 * (g.hessian + g.hess);
+    evaluate(model, q, lastGroup);
+    jacobians(model, k);
+}
+
+// Newton's step of the level in the nullspace of the levels above:
+// (N D H D N + μ I) v = N Jᵀ e, D the joint scaling (zero for locked and clamped joints), μ raised
+// until the matrix is positive definite. Replaces the Gauss–Newton step in v and records the
+// reduction of ½‖e‖² the model promises. Needs g.llt of C Cᵀ + εI when there are levels above.
+void Solver::Workspace::newtonStep(Group& g, const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& jk)
+{
+    const int m = int(c.rows());
+    g.nproj.setIdentity();
+    if (m > 0) {
+        g.cinv = g.llt.solve(c);
+        g.nproj.noalias() -= c.transpose() * g.cinv;
+    }
+    g.hessTmp.noalias() = scaleCur.asDiagonal() * g.hessian * scaleCur.asDiagonal();
+    g.hess.noalias() = g.hessTmp * g.nproj;
+    g.hessTmp.noalias() = g.nproj * g.hess; // N M N
+    g.bvec.noalias() = jk.transpose() * g.eprime;
+    g.hz.noalias() = g.nproj * g.bvec;
+    if (g.mu == 0.0)
+        g.mu = 1e-3 * g.hessTmp.diagonal().cwiseAbs().maxCoeff() + 1e-12; // Nielsen's τ = 1e-3
+    double mu = g.mu;
+    for (int attempt = 0; attempt < 80; ++attempt) {
+        g.hess = g.hessTmp;
+        g.hess.diagonal().array() += mu;
+        g.hllt.compute(g.hess);
+        if (g.hllt.info() == Eigen::Success)
+            break;
+        mu = std::max(4.0 * mu, 1e-12);
+    }
+    v = g.hz;
+    g.hllt.solveInPlace(v);
+    g.bvec.noalias() = g.hessTmp * v;
+    g.modelGain = g.hz.dot(v) - 0.5 * v.dot(g.bvec);
+    g.usedNewton = true;
+}
+
 // The orthonormal basis F (n × (n − m)) of the nullspace of the stacked Jacobian Ĵ (m × n) of the
 // levels above, from the Householder QR Ĵᵀ = Q R: F is Q's last n − m columns, and
 // Qᵀ N Q = diag(ε (R Rᵀ + εI)⁻¹, I), so J N = (J F) Fᵀ + J Q₁ ε (R Rᵀ + εI)⁻¹ Q₁ᵀ (eq. 5.10).
@@ -615,6 +757,9 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
             v.noalias() = g.svd.matrixV() * g.z.head(p);
         }
         g.predicted = std::sqrt(g.predicted); // ‖J N Δx‖: the task-space motion this step promises
+        g.usedNewton = false;
+        if (g.newtonAllowed && g.newtonOn && !gaussNewtonOnly)
+            newtonStep(g, c, jk);
         if (m > 0) {
             // eq. 5.9: N³ keeps (J N)† bounded as N → 0
             for (int power = 0; power < 3; ++power) {
@@ -800,6 +945,7 @@ std::optional<Error> Solver::prepare(const TaskStack& stack, const Eigen::Vector
         group.analysed = false;
         group.lastPredicted = 0.0;
         group.escaped = false;
+        group.resetNewton();
     }
 
     return std::nullopt;
@@ -865,6 +1011,8 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                 group.lastPredicted = 0.0;
                 continue;
             }
+            if (group.newtonOn)
+                w.lagrangianHessian(model, k, lastGroup);
             limitsActive |= w.levelStep(k, w.q, w.dq);
             if (w.outOfTime)
                 break;
@@ -874,10 +1022,20 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             // (signed: ρ < 0 when the steps alternate, and then α < 1)
             const double lastSquared = group.lastStep.squaredNorm();
             const double rate = group.lastPredicted > 0.0 && lastSquared > 0.0 ? w.dq.dot(group.lastStep) / lastSquared : 0.0;
-            const double boost = (rate > 0.05 && rate < 0.95) || rate < -0.05 ? std::min(1.0 / (1.0 - rate), 8.0) : 1.0;
+            const double boost = !group.usedNewton && ((rate > 0.05 && rate < 0.95) || rate < -0.05) ? std::min(1.0 / (1.0 - rate), 8.0) : 1.0;
             // Armijo: a trial must realise a fraction of the decrease its linear model predicts
             group.u.noalias() = w.jraw.middleRows(group.row0, group.rows) * w.dq;
-            const double modelSlope = w.e.segment(group.row0, group.rows).dot(group.u);
+            double modelSlope = w.e.segment(group.row0, group.rows).dot(group.u);
+            if (group.usedNewton && !(modelSlope > 0.0)) {
+                // the joint limits made Newton's step no descent step: Gauss–Newton's
+                w.gaussNewtonOnly = true;
+                limitsActive |= w.levelStep(k, w.q, w.dq);
+                w.gaussNewtonOnly = false;
+                if (w.outOfTime)
+                    break;
+                group.u.noalias() = w.jraw.middleRows(group.row0, group.rows) * w.dq;
+                modelSlope = w.e.segment(group.row0, group.rows).dot(group.u);
+            }
             const double modelCurvature = group.u.squaredNorm();
             bool accepted = false;
             double alpha = boost;
@@ -902,6 +1060,30 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                     if (!accepted)
                         alpha = alpha > 1.0 ? 1.0 : 0.5 * alpha;
                 }
+            }
+            if (group.usedNewton && worthStep) {
+                // Nielsen's update of μ from the ratio of realised to predicted reduction
+                const double gain = 0.5 * (before - group.residual) * (before + group.residual);
+                const double ratio = group.modelGain > 0.0 ? gain / group.modelGain : 0.0;
+                if (accepted && alpha == 1.0 && ratio > 0.0) {
+                    group.mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * ratio - 1.0, 3));
+                    group.nu = 2.0;
+                } else {
+                    group.mu *= group.nu;
+                    group.nu = std::min(2.0 * group.nu, 64.0);
+                }
+                group.mu = std::clamp(group.mu, 1e-12, 1e12);
+            }
+            if (group.newtonAllowed && !group.newtonOn && options.newtonSteps) {
+                const bool slowStep = !accepted || before - group.residual < kSlowReduction * before;
+                group.slow = slowStep && worthStep && w.levelHasError(k, options.tolerance) ? group.slow + 1 : 0;
+                group.newtonOn = group.slow >= kSlowIterations && w.nonlinearLevel(k);
+            } else if (group.newtonOn && worthStep && !accepted) {
+                // Newton's model failed here: back to Gauss–Newton, which may switch again later
+                group.newtonOn = false;
+                group.slow = 0;
+                group.mu = 0.0;
+                group.nu = 2.0;
             }
             if (accepted)
                 w.q = w.qTrial;

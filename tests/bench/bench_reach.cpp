@@ -4,7 +4,10 @@
 // did not settle, left a level worse than at the start or stopped off a stationary point, and
 // the median solve time (wall, ms).
 //
-//   tests/bench/bench_reach [TARGETS_PER_ROBOT]      (from the build folder; default 1000)
+//   tests/bench/bench_reach [TARGETS_PER_ROBOT] [--gauss-newton]
+//
+// from the build folder; 1000 targets by default; --gauss-newton leaves the solver's Newton steps
+// out (SolverOptions::newtonSteps), for comparison
 
 #include "reachsweep.hpp"
 
@@ -21,7 +24,14 @@ using namespace marionette;
 
 int main(int argc, char** argv)
 {
-    const int targets = argc > 1 ? std::max(2, std::atoi(argv[1])) : 1000;
+    int targets = 1000;
+    SolverOptions options;
+    for (int i = 1; i < argc; ++i) {
+        if (std::string(argv[i]) == "--gauss-newton")
+            options.newtonSteps = false;
+        else
+            targets = std::max(2, std::atoi(argv[i]));
+    }
     std::printf("%-9s %6s %7s %7s %7s %8s %9s %9s %6s %9s %10s\n", "robot", "solves", "median", "p90", "max", "budget", "unsettled",
                 "worse", "off-st", "converged", "median_ms");
     for (const auto& robot : test::humanoids()) {
@@ -42,7 +52,7 @@ int main(int argc, char** argv)
         int budget = 0, unsettled = 0, worse = 0, offStationary = 0, converged = 0;
         const auto list = test::handTargets(model, robot, targets / 2, 16);
         for (std::size_t i = 0; i < list.size(); ++i) {
-            const auto c = test::sweepCase(solver, model, robot, list[i]);
+            const auto c = test::sweepCase(solver, model, robot, list[i], options);
             iterations.push_back(c.iterations);
             times.push_back(c.timeMs);
             budget += c.status == SolveStatus::BudgetExhausted;

@@ -3,6 +3,7 @@
 
 #include "allocationcounter.hpp"
 #include "humanoidstack.hpp"
+#include "reachsweep.hpp"
 #include "testsupport.hpp"
 
 #include <marionette/solver.hpp>
@@ -149,6 +150,7 @@ private slots:
     void iterationsAllocateNothing();
     void singularZeroPoseReachesTheOptimum();
     void rhomboidJustOutOfReachSettles();
+    void wholeBodyFarOutOfReachSettles();
     void stabilisationKeepsNearSingularLevelsAbove();
     void balanceRegionLeavesTheBodyFree();
     void balanceRegionLeadsBackToItsEdge();
@@ -642,13 +644,54 @@ void TestSolver::rhomboidJustOutOfReachSettles()
     stack.tasks[0].targetPosition = target;
     const auto result = solver.solve(stack, zero);
     QVERIFY(result.ok());
-    QEXPECT_FAIL("", "a target just out of reach still makes joint1 alternate until the budget ends", Abort);
     QVERIFY2(result->status == SolveStatus::ClosestReachable, toString(result->status).data());
     QVERIFY2(std::abs(result->tasks[1].residual - 0.0033) < 1e-6, qPrintable(QString("%1 m short").arg(result->tasks[1].residual)));
     QVERIFY(result->tasks[0].residual < 1e-9); // the loop stays closed
     const double motion = nextTenIterationsMotion(solver, stack, *result);
     QVERIFY2(motion < 1e-9, qPrintable(QString("10 more iterations moved a joint by %1 rad").arg(motion)));
     qInfo("rhomboid 3.3 mm out of reach: %d iterations", result->iterations);
+}
+
+void TestSolver::wholeBodyFarOutOfReachSettles()
+{
+    // the kid's left hand toward a point two to three body heights away (the 16th target of
+    // bench_reach), the default 4-level stack from the zero pose: Gauss–Newton alone converges
+    // linearly at a rate close to 1 there (the optimum is large-residual: the body stretched
+    // toward a point it cannot touch) and spends its 200 iterations; with Newton's steps the solve
+    // settles at a stationary point of every level
+    const auto model = load("kid/kid.urdf");
+    Solver solver(model);
+    const test::Humanoid robot = test::humanoids().front();
+    const Eigen::Vector3d target = test::handTargets(*model, robot, 20, 16)[15];
+    const test::SweepCase newton = test::sweepCase(solver, *model, robot, target);
+    QVERIFY2(newton.status != SolveStatus::BudgetExhausted, qPrintable(QString("%1 iterations").arg(newton.iterations)));
+    QVERIFY2(newton.settled, qPrintable(QString("10 more iterations moved a joint by %1 rad").arg(newton.lastMotion)));
+    QCOMPARE(newton.worseLevel, 0);
+    QCOMPARE(newton.descentLevel, 0);
+    QVERIFY(newton.handResidual > 0.5); // out of reach indeed (m)
+    SolverOptions gaussNewton;
+    gaussNewton.newtonSteps = false;
+    const test::SweepCase without = test::sweepCase(solver, *model, robot, target, gaussNewton);
+    QVERIFY2(without.status == SolveStatus::BudgetExhausted, toString(without.status).data());
+    qInfo("hand %.4f m short after %d iterations; %.4f m short after the %d of Gauss-Newton alone", newton.handResidual, newton.iterations,
+          without.handResidual, without.iterations);
+    // Newton's steps allocate nothing: the whole solve allocates what one iteration does
+    const TaskStack stack = test::defaultWholeBodyStack(*model, robot, target);
+    const Eigen::VectorXd start = test::startPose(*model);
+    SolverOptions one;
+    one.maxIterations = 1;
+    long oneCount = 0, allCount = 0;
+    {
+        test::AllocationScope scope;
+        QVERIFY(solver.solve(stack, start, one).ok());
+        oneCount = scope.count();
+    }
+    {
+        test::AllocationScope scope;
+        QVERIFY(solver.solve(stack, start).ok());
+        allCount = scope.count();
+    }
+    QCOMPARE(allCount, oneCount);
 }
 
 void TestSolver::stabilisationKeepsNearSingularLevelsAbove()

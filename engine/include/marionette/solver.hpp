@@ -3,7 +3,7 @@
 // squares through the SVD (thesis eq. 3.24), lower levels in the nullspace of all higher ones
 // with the optimal (J N)† and its N³ stabilisation (eq. 5.6–5.10, listing 5.2), joint limits
 // by clamping and handing the remaining error to the free joints (ch. 7), and damping per singular
-// direction; whole-body stacks out of reach do not always settle yet (developer guide).
+// direction, and Newton steps for levels that converge linearly (developer guide).
 
 #include "marionette/kinematics.hpp"
 #include "marionette/model.hpp"
@@ -31,6 +31,9 @@ struct SolverOptions {
     // closes every closing_<name>_1 / closing_<name>_2 pair of the model (loopClosureTasks at the
     // zero pose) unless the stack already has a loop-closure task for that pair
     bool closeLoops = true;
+    // a level that converges linearly (a target out of reach, an optimum at a singularity) takes
+    // Newton steps with the finite-difference Hessian of its Lagrangian once Gauss–Newton slows
+    bool newtonSteps = true;
 };
 
 enum class SolveStatus {
