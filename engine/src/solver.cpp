@@ -727,11 +727,20 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
                 g.a.noalias() -= g.gbt.transpose() * c;
             }
             if (clamped) {
-                // the free joints undo what the clamped joints' motion does to the levels above
+                // the free joints undo what the clamped joints' motion does to the levels above;
+                // the damped inverse leaves ε (C Cᵀ + εI)⁻¹ of it undone (a leak of about ε / σ²
+                // into the levels above, 1e-8 of the clamped motion on a humanoid), so the
+                // remainder is solved twice more, as the N³ does for the level's own step
                 g.comp.noalias() = jraw.topRows(m) * d;
                 g.comp = -g.comp;
                 g.compSolved = g.llt.solve(g.comp);
                 xh.noalias() = c.transpose() * g.compSolved;
+                for (int sweep = 0; sweep < 2; ++sweep) {
+                    g.tmp.noalias() = c * xh;
+                    g.tmp = g.comp - g.tmp;
+                    g.compSolved = g.llt.solve(g.tmp);
+                    xh.noalias() += c.transpose() * g.compSolved;
+                }
                 g.eprime.noalias() -= jk * xh;
             }
         } else {

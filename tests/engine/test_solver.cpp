@@ -151,6 +151,7 @@ private slots:
     void singularZeroPoseReachesTheOptimum();
     void rhomboidJustOutOfReachSettles();
     void wholeBodyFarOutOfReachSettles();
+    void levelStepLeavesTheLevelsAbove();
     void stabilisationKeepsNearSingularLevelsAbove();
     void balanceRegionLeavesTheBodyFree();
     void balanceRegionLeadsBackToItsEdge();
@@ -692,6 +693,59 @@ void TestSolver::wholeBodyFarOutOfReachSettles()
         allCount = scope.count();
     }
     QCOMPARE(allCount, oneCount);
+}
+
+void TestSolver::levelStepLeavesTheLevelsAbove()
+{
+    // the projection itself, before any step-size control: on random humanoid configurations and
+    // stacks, the step of levels 2–4 moves the levels above by less than 1e-13 per unit step
+    // (1000 times below the 1e-10 the step-size control tolerates), joint-limit clamping included,
+    // wherever the levels above keep full rank over the joints left free (smallest singular value
+    // of their Jacobian at least 1e-3)
+    const auto model = load("kid/kid.urdf");
+    Solver solver(model);
+    const int n = model->dofCount();
+    const Eigen::VectorXd lower = model->lowerLimits(), upper = model->upperLimits();
+    std::mt19937 random(4711);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const auto [zeroLeft, zeroRight] = test::squatHands(*model, 0.0);
+    int checked = 0, clampedSteps = 0;
+    double worst = 0.0;
+    for (int c = 0; c < 1000; ++c) {
+        Eigen::VectorXd q(n);
+        for (int i = 0; i < n; ++i)
+            q[i] = lower[i] + (0.1 + 0.8 * unit(random)) * (upper[i] - lower[i]);
+        auto jitter = [&](double size) { return Eigen::Vector3d(size * (2 * unit(random) - 1), size * (2 * unit(random) - 1), size * (2 * unit(random) - 1)); };
+        const TaskStack stack = test::humanoidStack(*model, zeroLeft + jitter(0.25), zeroRight + jitter(0.25), Eigen::Vector2d(0.03 * (2 * unit(random) - 1), -0.05));
+        for (int level = 2; level <= 4; ++level) {
+            const auto step = solver.levelStep(stack, q, level);
+            QVERIFY(step.ok());
+            Eigen::MatrixXd above(0, n), rows;
+            Eigen::VectorXd errors;
+            for (int higher = 1; higher < level; ++higher) {
+                levelRows(*model, stack, q, higher, rows, errors);
+                above.conservativeResize(above.rows() + rows.rows(), Eigen::NoChange);
+                above.bottomRows(rows.rows()) = rows;
+            }
+            Eigen::MatrixXd free = above;
+            bool clamped = false;
+            for (int i = 0; i < n; ++i)
+                if (q[i] + (*step)[i] <= lower[i] + 1e-12 || q[i] + (*step)[i] >= upper[i] - 1e-12) {
+                    free.col(i).setZero();
+                    clamped = true;
+                }
+            if (Eigen::JacobiSVD<Eigen::MatrixXd>(free).singularValues().minCoeff() < 1e-3 || step->norm() == 0.0)
+                continue;
+            const double leak = (above * *step).norm() / step->norm();
+            worst = std::max(worst, leak);
+            ++checked;
+            clampedSteps += clamped ? 1 : 0;
+            QVERIFY2(leak < 1e-13, qPrintable(QString("case %1, level %2: the levels above moved by %3 per unit step%4").arg(c).arg(level).arg(leak).arg(clamped ? " (joints clamped)" : "")));
+        }
+    }
+    QVERIFY(checked > 2000);
+    QVERIFY(clampedSteps > 200);
+    qInfo("%d steps (%d with joints clamped onto their limits): the levels above moved by at most %.1e per unit step", checked, clampedSteps, worst);
 }
 
 void TestSolver::stabilisationKeepsNearSingularLevelsAbove()
