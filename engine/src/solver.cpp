@@ -29,8 +29,10 @@
 //       leaves out is as large as JᵀJ there) takes Newton steps instead: the Hessian of its
 //       Lagrangian ½‖e‖² + λᵀc (the levels above held, λ their least-squares multipliers) by
 //       forward differences of the gradient, (N H N + μI) v = N Jᵀe with a Levenberg–Marquardt μ
-//       (Nielsen's update), the reduced-Hessian step of SQP (Nocedal & Wright, ch. 18); a Newton
-//       step the step-size control rejects returns the level to Gauss–Newton.
+//       (Nielsen's update), the reduced-Hessian step of SQP (Nocedal & Wright, ch. 18); when the
+//       clamping onto joint limits leaves it no descent step it is projected onto the limits
+//       instead (Bertsekas 1982), and failing that the Gauss–Newton step is taken; a Newton step
+//       the step-size control rejects returns the level to Gauss–Newton.
 // Stops when every task is within tolerance, or at the iteration or time budget, or when the
 // iteration has settled (closest reachable, or limited by joint limits when joints were clamped):
 // no level's extrapolated distance to its optimum exceeds half the tolerance, and ten iterations
@@ -347,6 +349,7 @@ struct Solver::Workspace {
     std::chrono::steady_clock::time_point deadline;
     bool outOfTime = false;
     bool gaussNewtonOnly = false; // levelStep leaves Newton's model out
+    bool projectedNewton = false; // levelStep's Newton step is projected onto the limits, not clamped
     std::string overrun; // what did not fit in the budget, for the result's note
 
     bool passFits(const Group& g)
@@ -788,6 +791,11 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
                 continue;
             const double target = config[i] + step[i];
             if (target > upper[i] || target < lower[i]) {
+                // projected Newton (Bertsekas 1982), when the clamped step is no descent step:
+                // only a joint already on its limit and pushed beyond it is held, one that would
+                // overshoot is put onto its limit by the line search's projection
+                if (projectedNewton && g.usedNewton && config[i] > lower[i] && config[i] < upper[i])
+                    continue;
                 d[i] = std::clamp(target, lower[i], upper[i]) - config[i];
                 scaleCur[i] = 0.0;
                 violated = true;
@@ -1036,7 +1044,17 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             group.u.noalias() = w.jraw.middleRows(group.row0, group.rows) * w.dq;
             double modelSlope = w.e.segment(group.row0, group.rows).dot(group.u);
             if (group.usedNewton && !(modelSlope > 0.0)) {
-                // the joint limits made Newton's step no descent step: Gauss–Newton's
+                // the joint limits' clamping made Newton's step no descent step: projected instead
+                w.projectedNewton = true;
+                limitsActive |= w.levelStep(k, w.q, w.dq);
+                w.projectedNewton = false;
+                if (w.outOfTime)
+                    break;
+                group.u.noalias() = w.jraw.middleRows(group.row0, group.rows) * w.dq;
+                modelSlope = w.e.segment(group.row0, group.rows).dot(group.u);
+            }
+            if (group.usedNewton && !(modelSlope > 0.0)) {
+                // still no descent step: Gauss–Newton's
                 w.gaussNewtonOnly = true;
                 limitsActive |= w.levelStep(k, w.q, w.dq);
                 w.gaussNewtonOnly = false;
