@@ -67,6 +67,8 @@ private slots:
     void typedJointValueOnAKeyStaysOnThatKey();
     void dragMovesTheNearerChainNotTheHead();
     void pressOnTheHandDragsIt();
+    void frontViewLooksAtTheRobotsFront_data();
+    void frontViewLooksAtTheRobotsFront();
     void handDragOnARealRobotMovesItsArm_data();
     void handDragOnARealRobotMovesItsArm();
 };
@@ -757,6 +759,34 @@ void TestEditorFirstHour::pressOnTheHandDragsIt()
     QVERIFY2(document.undoStack()->undoText().contains(QStringLiteral("r_hand")), qPrintable(document.undoStack()->undoText()));
     const Eigen::Vector3d after = document.linkInWorld(hand->link) * hand->pointInLink;
     QVERIFY2((after - before).norm() > 0.01, qPrintable(QString::number((after - before).norm())));
+}
+
+void TestEditorFirstHour::frontViewLooksAtTheRobotsFront_data()
+{
+    QTest::addColumn<QString>("path"); // in ../shared/robots, or empty for the sample project
+    QTest::addColumn<double>("azimuth"); // deg about world +z of the front view's camera
+    QTest::newRow("the sample") << QString() << 0.0;
+    QTest::newRow("wolfgang") << "wolfgang/wolfgang_description/urdf/robot.urdf" << 0.0;
+    // iCub's URDF makes it face −x (its root's x axis points backward)
+    QTest::newRow("icub") << "icub/example-robot-data/robots/icub_description/robots/icub.urdf" << 180.0;
+}
+
+void TestEditorFirstHour::frontViewLooksAtTheRobotsFront()
+{
+    // the front view (key 1) and the view a robot opens in are taken from where its feet make it
+    // face, not from its URDF's axes: a robot facing −x is not first seen from behind
+    QFETCH(QString, path);
+    QFETCH(double, azimuth);
+    if (!path.isEmpty())
+        MARIONETTE_REQUIRE_SHARED_ROBOTS();
+    Window w(path.isEmpty() ? MainWindow::sampleProject() : QString::fromStdString(test::sharedRobotPath(path)));
+    QVERIFY(w.opened);
+    Viewport& viewport = *w.window.viewport();
+    const double opened = viewport.camera().azimuth;
+    viewport.setViewPreset(QStringLiteral("front"));
+    QCOMPARE(viewport.camera().azimuth, azimuth);
+    // it opens seen from its front-left, as the sample does
+    QCOMPARE(std::remainder(opened - azimuth, 360.0), render::cameraPreset("iso")->azimuth);
 }
 
 void TestEditorFirstHour::handDragOnARealRobotMovesItsArm_data()

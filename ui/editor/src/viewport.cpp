@@ -3,6 +3,7 @@
 #include "marionette/editor/document.hpp"
 #include "marionette/editor/support.hpp"
 
+#include <marionette/roles.hpp>
 #include <marionette/render/offscreen.hpp>
 #include <marionette/render/picking.hpp>
 #include <marionette/render/qtcontext.hpp>
@@ -91,6 +92,27 @@ private:
     bool m_adaptive = false;    // the frame being drawn is a preview whose resolution adapts
     QElapsedTimer m_painting;   // since paintGL began
 };
+
+namespace {
+
+// Where a robot with two feet faces (deg about world +z, to the nearest quarter turn): forward is
+// the horizontal direction of (left sole − right sole) × up, which holds whatever axes its URDF
+// gives the root or the soles (iCub's root x points backward). 0 without two feet.
+double facingAzimuth(const Document& document)
+{
+    const BodyRoles roles = bodyRoles(document.model(), document.project());
+    if (!roles.hasFeet())
+        return 0.0;
+    const auto& links = document.kinematics().linkInWorld;
+    const Eigen::Vector3d across = links[roles.leftFoot].translation() - links[roles.rightFoot].translation();
+    const Eigen::Vector3d forward = across.cross(Eigen::Vector3d::UnitZ());
+    if (std::hypot(forward.x(), forward.y()) < 1e-6)
+        return 0.0;
+    const double quarter = 90.0 * std::round(std::atan2(forward.y(), forward.x()) * 180.0 / M_PI / 90.0);
+    return quarter <= -180.0 ? quarter + 360.0 : quarter; // in (−180, 180]
+}
+
+} // namespace
 
 namespace {
 
@@ -316,6 +338,10 @@ void Viewport::setDocument(Document* document)
         connect(m_document, &Document::stackChanged, this, &Viewport::requestRender);
         connect(m_document, &Document::selectionChanged, this, &Viewport::requestRender);
         connect(m_document, &QObject::destroyed, this, [this] { m_document = nullptr; m_visuals.reset(); requestRender(); });
+        // a robot opens seen from its front-left, whatever way its URDF makes it face
+        const double facing = facingAzimuth(*m_document);
+        m_camera.azimuth += facing - m_facing;
+        m_facing = facing;
         startLoadingMeshes();
     }
     requestRender();
@@ -376,6 +402,7 @@ void Viewport::setViewPreset(const QString& name)
     if (const auto preset = render::cameraPreset(name.toStdString())) {
         const render::Camera previous = m_camera;
         m_camera = *preset;
+        m_camera.azimuth += m_facing; // "front" looks at the robot's front
         m_camera.target = previous.target;
         m_camera.distance = previous.distance;
         requestRender();

@@ -198,6 +198,9 @@ private:
     QTimer m_loadPoll;
     std::shared_ptr<const render::RobotVisuals> m_visuals;
     render::Camera m_camera;
+    // deg about world +z: where the robot faces, added to the view presets' azimuths (0 when it
+    // faces +x, as most URDFs do, or has no two feet)
+    double m_facing = 0.0;
     ViewportOptions m_options;
     QImage m_frame;
     bool m_frameDirty = true;
