@@ -36,8 +36,10 @@
 // Stops when every task is within tolerance, or at the iteration or time budget, or when the
 // iteration has settled (closest reachable, or limited by joint limits when joints were clamped):
 // no level's extrapolated distance to its optimum exceeds half the tolerance, and ten iterations
-// in a row moved no joint by more than 1e-10 (or two in a row moved nothing at all, and the next
-// would repeat them), so that what is returned is a fixed point of the iteration. Before that last stop, a level that still
+// in a row moved no joint by more than 1e-10, or an iteration found no level with a step whose
+// first-order gain exceeds 1e-12 of its ½‖e‖², or two in a row moved nothing (the next would
+// repeat them), so that what is returned is a fixed point of the iteration. Before that last
+// stop, a level that still
 // has an error and whose J N has lost rank (fewer independent directions than its rows and the
 // joints the levels above leave free: a stretched arm) may sit on a saddle where its gradient
 // vanishes; it is nudged once per solve by 0.05 rad along a fixed direction projected into the
@@ -1043,26 +1045,19 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             // Armijo: a trial must realise a fraction of the decrease its linear model predicts
             group.u.noalias() = w.jraw.middleRows(group.row0, group.rows) * w.dq;
             double modelSlope = w.e.segment(group.row0, group.rows).dot(group.u);
-            if (group.usedNewton && !(modelSlope > 0.0)) {
-                // the joint limits' clamping made Newton's step no descent step: projected instead
-                w.projectedNewton = true;
-                limitsActive |= w.levelStep(k, w.q, w.dq);
-                w.projectedNewton = false;
-                if (w.outOfTime)
+            // when the joint limits' clamping leaves Newton's step no descent step, it is projected
+            // onto the limits instead, and failing that Gauss–Newton's step is taken
+            for (bool* fallback : {&w.projectedNewton, &w.gaussNewtonOnly}) {
+                if (!group.usedNewton || modelSlope > 0.0 || w.outOfTime)
                     break;
+                *fallback = true;
+                limitsActive |= w.levelStep(k, w.q, w.dq);
+                *fallback = false;
                 group.u.noalias() = w.jraw.middleRows(group.row0, group.rows) * w.dq;
                 modelSlope = w.e.segment(group.row0, group.rows).dot(group.u);
             }
-            if (group.usedNewton && !(modelSlope > 0.0)) {
-                // still no descent step: Gauss–Newton's
-                w.gaussNewtonOnly = true;
-                limitsActive |= w.levelStep(k, w.q, w.dq);
-                w.gaussNewtonOnly = false;
-                if (w.outOfTime)
-                    break;
-                group.u.noalias() = w.jraw.middleRows(group.row0, group.rows) * w.dq;
-                modelSlope = w.e.segment(group.row0, group.rows).dot(group.u);
-            }
+            if (w.outOfTime)
+                break;
             const double modelCurvature = group.u.squaredNorm();
             bool accepted = false;
             double alpha = boost;

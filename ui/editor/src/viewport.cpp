@@ -338,7 +338,8 @@ void Viewport::setDocument(Document* document)
         connect(m_document, &Document::stackChanged, this, &Viewport::requestRender);
         connect(m_document, &Document::selectionChanged, this, &Viewport::requestRender);
         connect(m_document, &QObject::destroyed, this, [this] { m_document = nullptr; m_visuals.reset(); requestRender(); });
-        // a robot opens seen from its front-left, whatever way its URDF makes it face
+        // the view keeps its angle to where the robot faces, whatever way its URDF turns it: a
+        // fresh window shows a robot from its front-left
         const double facing = facingAzimuth(*m_document);
         m_camera.azimuth += facing - m_facing;
         m_facing = facing;
