@@ -199,8 +199,11 @@ inline std::vector<BadFile> badFiles()
     urdf("malformed: empty URDF", QByteArray(), {"XML"});
     urdf("malformed: 1e999 in an origin", arm6Urdf().replace("<origin xyz=\"0 0 0.1", "<origin xyz=\"1e999 0 0.1"), {"line", "not a finite number"});
     {
+        // cut at the end of a line past the middle, so that the cut never falls inside a string
+        // (the project holds the robot's absolute path, whose length depends on the checkout)
         const QByteArray body = text(arm7Project());
-        rows.push_back({"malformed: truncated project", QStringLiteral("bad.marionette"), body.left(body.size() / 2), {"line", "column", "ends too early"}});
+        rows.push_back({"malformed: truncated project", QStringLiteral("bad.marionette"), body.left(body.indexOf('\n', body.size() / 2)),
+                        {"line", "column", "ends too early"}});
     }
     stack("malformed: truncated stack", compact(arm7Stack()).chopped(3), {"line 1", "column"});
     return rows;
