@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <utility>
 
 namespace marionette {
 
@@ -75,11 +76,12 @@ bool Keyframe::isActive(const std::string& taskId) const
     return std::binary_search(activeTasks.begin(), activeTasks.end(), taskId);
 }
 
-Keyframe& Clip::setKeyframe(double time, const Eigen::VectorXd& q)
+Keyframe Clip::keyframeFor(double time, const Eigen::VectorXd& q) const
 {
-    if (Keyframe* existing = keyframeAt(time)) {
-        existing->q = q;
-        return *existing;
+    if (const Keyframe* existing = keyframeAt(time)) {
+        Keyframe key = *existing;
+        key.q = q;
+        return key;
     }
     Keyframe key;
     key.id = freshKeyframeId();
@@ -94,6 +96,21 @@ Keyframe& Clip::setKeyframe(double time, const Eigen::VectorXd& q)
         key.interpolation = previous.interpolation;
         key.space = previous.space;
     }
+    return key;
+}
+
+Keyframe& Clip::setKeyframe(double time, const Eigen::VectorXd& q)
+{
+    return putKeyframe(keyframeFor(time, q));
+}
+
+Keyframe& Clip::putKeyframe(Keyframe key)
+{
+    if (Keyframe* existing = findKeyframe(key.id)) {
+        *existing = std::move(key);
+        return *existing;
+    }
+    auto next = std::upper_bound(keyframes.begin(), keyframes.end(), key.time, [](double t, const Keyframe& k) { return t < k.time; });
     return *keyframes.insert(next, std::move(key));
 }
 
@@ -106,7 +123,12 @@ Eigen::VectorXd Clip::value(double time) const
 
 Keyframe* Clip::keyframeAt(double time)
 {
-    for (Keyframe& key : keyframes)
+    return const_cast<Keyframe*>(std::as_const(*this).keyframeAt(time));
+}
+
+const Keyframe* Clip::keyframeAt(double time) const
+{
+    for (const Keyframe& key : keyframes)
         if (std::abs(key.time - time) <= keySnap)
             return &key;
     return nullptr;

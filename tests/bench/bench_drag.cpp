@@ -98,6 +98,27 @@ void dragUpdate(benchmark::State& state, bool redraw)
     state.counters["snapshots_per_update"] = double(Document::snapshotCount() - snapshots) / double(std::max<std::int64_t>(1, state.iterations()));
 }
 
+void committedDrag(benchmark::State& state)
+{
+    auto opened = Document::open(MainWindow::sampleProject());
+    if (!opened) {
+        state.SkipWithError(opened.error().message().c_str());
+        return;
+    }
+    Document& document = *opened.value();
+    const int hand = document.model().findLink("r_hand");
+    const long long snapshots = Document::snapshotCount();
+    for (auto _ : state) {
+        const std::string task = document.beginDrag(hand, Eigen::Vector3d::Zero());
+        const Eigen::Vector3d start = document.stack().find(task)->targetPosition;
+        for (int i = 1; i <= 5; ++i)
+            document.dragTo(start + Eigen::Vector3d(0.0, 0.002 * i, 0.002 * i));
+        document.commitDrag();
+        document.undoStack()->undo();
+    }
+    state.counters["snapshots_per_drag"] = double(Document::snapshotCount() - snapshots) / double(std::max<std::int64_t>(1, state.iterations()));
+}
+
 // The viewport shown on screen with its QOpenGLWidget ready, or null with the reason given.
 QOpenGLWidget* shownGlView(Viewport& viewport, benchmark::State& state)
 {
@@ -377,6 +398,7 @@ void hardwareRedrawOnly960x540(benchmark::State& state) { hardwareDragUpdate(sta
 
 BENCHMARK(solveAndSoftwareRedraw960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(solveOnly)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(committedDrag)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(solveAndHardwareRedraw960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(hardwareRedrawOnly960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(dragStepInTheWindow, defaultSize, QSize())->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(60);

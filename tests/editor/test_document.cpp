@@ -50,6 +50,8 @@ private slots:
     void clickAddsNoTask();
     void dragLeavesNoStiffLink();
     void dragUpdateCopiesNoProject();
+    void hotEditsCopyNoProject_data();
+    void hotEditsCopyNoProject();
     void ringOnPositionTaskIsOneLabelledStep();
     void undoRefreshesResidualsAndSolver();
     void sampleOpensAsUntitledCopy();
@@ -336,6 +338,83 @@ void TestDocument::dragUpdateCopiesNoProject()
     QCOMPARE(document.undoStack()->count(), 0);
     document.commitDrag();
     QCOMPARE(document.undoStack()->count(), 1);
+}
+
+void TestDocument::hotEditsCopyNoProject_data()
+{
+    QTest::addColumn<QString>("path");
+    QTest::addColumn<bool>("autoKey");
+    QTest::addColumn<QString>("scope"); // where the edits of the pose go
+    QTest::newRow("unkeyed (kid_wave)") << samplePath("kid_wave.marionette") << false << "unkeyed";
+    QTest::newRow("auto-key (kid_wave)") << samplePath("kid_wave.marionette") << true << "key";
+    QTest::newRow("rest pose (kid.urdf)") << QString::fromStdString(test::robotPath("kid/kid.urdf")) << false << "rest";
+}
+
+void TestDocument::hotEditsCopyNoProject()
+{
+    // a drag, a target moved, a joint slid, a pose pasted and keys dragged: none copies the
+    // project, each is one undo entry, undo gives back the saved project byte for byte and redo
+    // the edited one; and undo of a drag leaves the task panel's rows in place (no stackChanged)
+    QFETCH(QString, path);
+    QFETCH(bool, autoKey);
+    QFETCH(QString, scope);
+    auto opened = Document::open(path);
+    QVERIFY2(opened, opened ? "" : opened.error().message().c_str());
+    Document& document = **opened;
+    if (document.currentClip())
+        document.setCurrentTime(1.0);
+    document.setAutoKey(autoKey);
+    QCOMPARE(document.editScope(), scope == "key" ? EditScope::Key : scope == "rest" ? EditScope::RestPose : EditScope::Unkeyed);
+    QTemporaryDir folder;
+    const QString original = folder.filePath("original.marionette"), edited = folder.filePath("edited.marionette"),
+                  undone = folder.filePath("undone.marionette"), redone = folder.filePath("redone.marionette");
+    QVERIFY(!document.saveCopy(original));
+    const int hand = document.model().findLink("r_hand");
+    QVERIFY(hand >= 0);
+
+    const long long snapshots = Document::snapshotCount();
+    const std::string task = document.beginDrag(hand, Eigen::Vector3d::Zero());
+    QVERIFY(!task.empty());
+    const Eigen::Vector3d start = document.stack().find(task)->targetPosition;
+    for (int i = 1; i <= 10; ++i)
+        document.dragTo(start + Eigen::Vector3d(0.0, 0.003 * i, 0.002 * i));
+    document.commitDrag();
+    const std::string moved = document.stack().find(task) ? task : document.stack().tasks.back().id;
+    document.moveTarget(moved, document.stack().find(moved)->targetPosition + Eigen::Vector3d(0.0, 0.0, 0.01));
+    const int elbow = document.model().findDof("r_elbow");
+    QVERIFY(elbow >= 0);
+    for (int i = 1; i <= 5; ++i)
+        document.setJointValue(elbow, document.configuration()[elbow] + 0.02, false, 7);
+    Eigen::VectorXd pasted = document.configuration();
+    pasted[elbow] += 0.05;
+    document.setPose(pasted, QStringLiteral("Paste pose"));
+    int entries = 4;
+    if (const Clip* clip = document.currentClip(); clip && clip->keyframes.size() > 2) {
+        document.selectKeys({clip->keyframes[1].id});
+        for (int i = 1; i <= 3; ++i)
+            document.moveKeys({clip->keyframes[1].id}, 0.01, 11);
+        entries = 5;
+    }
+    QCOMPARE(Document::snapshotCount() - snapshots, 0LL);
+    QCOMPARE(document.undoStack()->count(), entries); // the slider's and the keys' drags merged
+    QVERIFY(!document.saveCopy(edited));
+    QVERIFY(readAll(edited) != readAll(original));
+
+    QSignalSpy structure(&document, &Document::stackChanged);
+    QSignalSpy targets(&document, &Document::targetsChanged);
+    QSignalSpy solved(&document, &Document::solved);
+    while (document.undoStack()->canUndo())
+        document.undoStack()->undo();
+    QCOMPARE(structure.count(), 0);
+    QVERIFY(targets.count() >= entries);
+    QVERIFY(solved.count() >= entries);
+    QVERIFY(!document.saveCopy(undone));
+    QCOMPARE(readAll(undone), readAll(original));
+    while (document.undoStack()->canRedo())
+        document.undoStack()->redo();
+    QVERIFY(!document.saveCopy(redone));
+    QCOMPARE(readAll(redone), readAll(edited));
+    QCOMPARE(Document::snapshotCount() - snapshots, 0LL);
 }
 
 void TestDocument::ringOnPositionTaskIsOneLabelledStep()

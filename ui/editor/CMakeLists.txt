@@ -19,6 +19,7 @@ add_library(marionette_editor STATIC
   src/document.cpp
   src/documentedits.cpp
   src/documentclips.cpp
+  src/documentpose.cpp
   src/documentinternal.hpp
   src/viewport.cpp
   src/taskpanel.cpp

@@ -81,10 +81,16 @@ struct Clip {
     // Glaxnimate-style: sets the joint values at `time`, replacing a key at the same time
     // (within 1e-9 s) or inserting a new one with a fresh id. Returns the key.
     Keyframe& setKeyframe(double time, const Eigen::VectorXd& q);
+    // The key setKeyframe(time, q) would leave, without changing the clip.
+    Keyframe keyframeFor(double time, const Eigen::VectorXd& q) const;
+    // Replaces the key with key.id, or inserts it where its time sorts (after keys at the same
+    // time). Returns the key in the clip.
+    Keyframe& putKeyframe(Keyframe key);
     // The joint values at clip time `time`.
     Eigen::VectorXd value(double time) const;
 
-    Keyframe* keyframeAt(double time);
+    Keyframe* keyframeAt(double time); // the key within 1e-9 s of `time`, or null
+    const Keyframe* keyframeAt(double time) const;
     Keyframe* findKeyframe(const std::string& id);
     const Keyframe* findKeyframe(const std::string& id) const;
     // "k1", "k2", ...: the first id not yet taken

@@ -32,34 +32,24 @@ nlohmann::json mirrorJson(const Model& model, const MirrorMap& map)
     return pairs;
 }
 
-// Every edit of the document is a state transition: the command keeps the state before and
-// after, so undo and redo restore the targets, the configuration and the stack exactly. Edits
-// differ only in their text and in whether they merge, so one class serves them all.
+// A structural edit is a state transition: the command keeps the state before and after, so undo
+// and redo restore the targets, the configuration and the stack exactly. Such edits differ only in
+// their text, so one class serves them all. (The hot edits have their own commands, which keep
+// only what they touch: documentpose.cpp, documentclips.cpp.)
 class StateCommand final : public QUndoCommand {
 public:
-    StateCommand(Document& document, const QString& text, DocumentState before, DocumentState after, int kind, int dragId)
-        : QUndoCommand(text), m_document(document), m_before(std::move(before)), m_after(std::move(after)), m_kind(kind), m_dragId(dragId)
+    StateCommand(Document& document, const QString& text, DocumentState before, DocumentState after)
+        : QUndoCommand(text), m_document(document), m_before(std::move(before)), m_after(std::move(after))
     {
     }
 
     void undo() override { m_document.applyState(m_before); }
     void redo() override { m_document.applyState(m_after); }
-    int id() const override { return m_dragId != 0 ? m_kind : -1; }
-    bool mergeWith(const QUndoCommand* other) override
-    {
-        const auto* next = static_cast<const StateCommand*>(other);
-        if (next->m_dragId != m_dragId || next->m_kind != m_kind)
-            return false;
-        m_after = next->m_after;
-        return true;
-    }
 
 private:
     Document& m_document;
     DocumentState m_before;
     DocumentState m_after;
-    int m_kind;
-    int m_dragId;
 };
 
 // A robot setup also replaces the saved roles and the feet's contact surfaces, which no other
@@ -332,15 +322,7 @@ void Document::applyState(const DocumentState& state)
     if (!m_unkeyed)
         reevaluateTargets(); // the clip's targets at the current time, from the restored keys
     updateKinematics();
-    // the solve of the restored pose, or its residuals, so that no panel shows the undone solve
-    if (state.lastSolve && state.lastSolve->q == m_q) {
-        m_lastSolve = state.lastSolve;
-    } else {
-        SolverOptions options = solverOptions();
-        options.maxIterations = 0;
-        if (auto residuals = m_solver.solve(m_shown, m_q, options))
-            m_lastSolve = std::move(residuals.value());
-    }
+    restoreSolve(state.lastSolve);
     if (limits)
         emit limitsChanged();
     if (stackChanged)
@@ -350,6 +332,19 @@ void Document::applyState(const DocumentState& state)
     if (unkeyedBefore != m_unkeyed)
         emit unkeyedChanged();
     emit solved();
+}
+
+void Document::restoreSolve(const std::optional<SolveResult>& solve)
+{
+    // the solve of the restored pose, or its residuals, so that no panel shows the undone solve
+    if (solve && solve->q == m_q) {
+        m_lastSolve = solve;
+    } else {
+        SolverOptions options = solverOptions();
+        options.maxIterations = 0;
+        if (auto residuals = m_solver.solve(m_shown, m_q, options))
+            m_lastSolve = std::move(residuals.value());
+    }
 }
 
 void Document::reevaluateTargets()
@@ -433,19 +428,9 @@ DocumentState Document::solvedState(DocumentState state)
     return state;
 }
 
-void Document::pushState(const QString& text, DocumentState after, int kind, int dragId)
+void Document::pushState(const QString& text, DocumentState after)
 {
-    m_undo.push(new StateCommand(*this, text, state(), std::move(after), kind, dragId));
-}
-
-void Document::pushCommand(const QString& text, DocumentState before, DocumentState after)
-{
-    m_undo.push(new StateCommand(*this, text, std::move(before), std::move(after), 0, 0));
-}
-
-Task* Document::findTask(DocumentState& state, const std::string& id)
-{
-    return state.shown.find(id);
+    m_undo.push(new StateCommand(*this, text, state(), std::move(after)));
 }
 
 std::string Document::freshTaskId(const std::string& stem) const
@@ -486,44 +471,6 @@ EditScope Document::editScope() const
     if (m_autoKey || m_selectedKeys.size() == 1)
         return EditScope::Key;
     return EditScope::Unkeyed;
-}
-
-void Document::placeEdit(DocumentState& state) const
-{
-    switch (editScope()) {
-    case EditScope::RestPose:
-        // the rest targets are the shown ones (a clip without keys shows them unchanged)
-        for (Task& task : state.stack.stack.tasks)
-            if (const Task* shown = state.shown.find(task.id))
-                task = *shown;
-        state.unkeyed = false;
-        break;
-    case EditScope::Key:
-        state.unkeyed = !recordKey(state);
-        break;
-    case EditScope::Unkeyed:
-        state.unkeyed = true;
-        break;
-    }
-}
-
-void Document::discardUnkeyedChange()
-{
-    if (!m_unkeyed)
-        return;
-    DocumentState next = state();
-    next.unkeyed = false;
-    if (const Clip* clip = currentClip()) {
-        // back to the clip's own frame at this time
-        next.shown = m_project.stack.stack;
-        applyKeyframes(*clip, m_time, m_project.stack.stack, next.shown);
-        ClipEvaluation evaluation;
-        if (!evaluateClip(m_project, *m_model, *clip, m_time, solverFunction(m_solver), evaluation)) {
-            next.q = evaluation.q;
-            next.lastSolve = evaluation.solve;
-        }
-    }
-    pushState(tr("Discard unkeyed change"), std::move(next));
 }
 
 std::vector<std::string> Document::unkeyedTasks() const

@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <utility>
+#include <vector>
 
 namespace marionette::editor {
 
@@ -125,28 +127,6 @@ void Document::finishEvaluation()
     emit configurationChanged();
     emit solved();
     emit evaluationFinishedChanged();
-}
-
-bool Document::recordKey(DocumentState& state) const
-{
-    Clip* clip = currentClip(state);
-    if (!clip)
-        return false;
-    Keyframe* key = nullptr;
-    if (m_autoKey) {
-        key = &clip->setKeyframe(m_time, state.q); // a new key takes the interpolation of the one before
-    } else if (m_selectedKeys.size() == 1) {
-        key = clip->findKeyframe(m_selectedKeys.front());
-    }
-    if (!key)
-        return false;
-    TaskStack keyed = state.shown;
-    std::erase_if(keyed.tasks, [](const Task& task) { return isTemporary(task); });
-    Keyframe recorded = keyOf(keyed, state.q);
-    key->q = recorded.q;
-    key->targets = std::move(recorded.targets);
-    key->activeTasks = std::move(recorded.activeTasks);
-    return true;
 }
 
 std::string Document::addClip(const std::string& name)
@@ -275,10 +255,52 @@ void Document::removeKeys(const std::vector<std::string>& ids)
     selectKeys({});
 }
 
+// Keys moved in time (a drag of the markers): the command keeps the moved keys' times and
+// nothing else of the clip. Moves of one clip with one non-zero drag id merge.
+class KeyTimesCommand final : public QUndoCommand {
+public:
+    using Times = std::vector<std::pair<std::string, double>>; // key id → s
+    KeyTimesCommand(Document& document, const QString& text, std::string clip, Times before, Times after, int dragId)
+        : QUndoCommand(text), m_document(document), m_clip(std::move(clip)), m_before(std::move(before)), m_after(std::move(after)), m_dragId(dragId)
+    {
+    }
+
+    void undo() override { m_document.applyKeyTimes(m_clip, m_before); }
+    void redo() override { m_document.applyKeyTimes(m_clip, m_after); }
+    int id() const override { return m_dragId != 0 ? MoveKeysKind : -1; }
+    bool mergeWith(const QUndoCommand* other) override
+    {
+        const auto* next = static_cast<const KeyTimesCommand*>(other);
+        if (next->m_dragId != m_dragId || next->m_clip != m_clip)
+            return false;
+        // a key only the later move touched was, before this one, where the later move found it
+        for (const auto& entry : next->m_before)
+            if (!contains(m_before, entry.first))
+                m_before.push_back(entry);
+        Times after = next->m_after;
+        for (const auto& entry : m_after)
+            if (!contains(after, entry.first))
+                after.push_back(entry);
+        m_after = std::move(after);
+        return true;
+    }
+
+private:
+    static bool contains(const Times& times, const std::string& id)
+    {
+        return std::any_of(times.begin(), times.end(), [&](const auto& entry) { return entry.first == id; });
+    }
+
+    Document& m_document;
+    std::string m_clip;
+    Times m_before;
+    Times m_after;
+    int m_dragId;
+};
+
 void Document::moveKeys(const std::vector<std::string>& ids, double delta, int dragId)
 {
-    DocumentState next = state();
-    Clip* clip = currentClip(next);
+    const Clip* clip = currentClip();
     if (!clip || ids.empty() || !std::isfinite(delta))
         return;
     const auto moving = [&](const Keyframe& key) { return std::find(ids.begin(), ids.end(), key.id) != ids.end(); };
@@ -293,14 +315,40 @@ void Document::moveKeys(const std::vector<std::string>& ids, double delta, int d
     if (earliest > latest)
         return;
     delta = std::clamp(delta, -earliest, clip->duration - latest);
-    for (Keyframe& key : clip->keyframes)
-        if (moving(key))
-            key.time += delta;
-    std::stable_sort(clip->keyframes.begin(), clip->keyframes.end(), [](const Keyframe& a, const Keyframe& b) { return a.time < b.time; });
-    for (std::size_t i = 1; i < clip->keyframes.size(); ++i)
-        if (clip->keyframes[i].time - clip->keyframes[i - 1].time < 1e-9)
+    KeyTimesCommand::Times before, after;
+    std::vector<double> times;
+    for (const Keyframe& key : clip->keyframes) {
+        times.push_back(moving(key) ? key.time + delta : key.time);
+        if (moving(key)) {
+            before.emplace_back(key.id, key.time);
+            after.emplace_back(key.id, key.time + delta);
+        }
+    }
+    std::sort(times.begin(), times.end());
+    for (std::size_t i = 1; i < times.size(); ++i)
+        if (times[i] - times[i - 1] < 1e-9)
             return; // two keys would share a time: the move stops short of it
-    pushState(ids.size() == 1 ? tr("Move key") : tr("Move %1 keys").arg(ids.size()), std::move(next), MoveKeysKind, dragId);
+    m_undo.push(new KeyTimesCommand(*this, before.size() == 1 ? tr("Move key") : tr("Move %1 keys").arg(before.size()), clip->id,
+                                    std::move(before), std::move(after), dragId));
+}
+
+void Document::applyKeyTimes(const std::string& clipId, const std::vector<std::pair<std::string, double>>& times)
+{
+    Clip* clip = m_project.findClip(clipId);
+    if (!clip)
+        return;
+    for (const auto& [id, time] : times)
+        if (Keyframe* key = clip->findKeyframe(id))
+            key->time = time;
+    std::stable_sort(clip->keyframes.begin(), clip->keyframes.end(), [](const Keyframe& a, const Keyframe& b) { return a.time < b.time; });
+    ++m_revision;
+    if (!m_unkeyed)
+        reevaluateTargets(); // the clip's targets at the current time, from the moved keys
+    restoreSolve(std::nullopt);
+    emit clipChanged(clipId);
+    emit clipsChanged();
+    emit targetsChanged();
+    emit solved();
 }
 
 void Document::setKeyTime(const std::string& id, double time)

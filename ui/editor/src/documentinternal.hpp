@@ -7,7 +7,9 @@
 
 #include <QString>
 
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace marionette::editor {
 
@@ -20,9 +22,23 @@ inline constexpr double frameBudgetMs = 30.0;
 // A task the drag of a link without one adds for the length of the drag.
 inline bool isTemporary(const Task& task) { return task.id.rfind("drag_", 0) == 0; }
 
+// One side, before or after, of a hot edit of the pose (a drag, a target moved or turned, a joint
+// set, a pose pasted): the evaluation, and only the authored parts the edit touched.
+struct Document::PoseSide {
+    Eigen::VectorXd q; // evaluated (rad or m per degree of freedom)
+    TaskStack shown;   // evaluated
+    bool unkeyed = false;
+    std::optional<SolveResult> lastSolve;
+    std::vector<Task> authored;              // the authored tasks the edit changed, as on this side
+    std::string clip;                        // the clip whose key the edit changed; empty: none
+    std::string keyId;                       // that key
+    std::optional<Keyframe> key;             // as on this side; nullopt: the key is not there
+    std::optional<std::vector<bool>> locked; // the solver's locks, when the edit changed them
+};
+
 // A drag session (Document::beginDrag … commitDrag or cancelDrag).
 struct Document::Drag {
-    DocumentState before;     // the one snapshot of the drag, taken at its start
+    PoseSide before;          // the evaluation when the drag started; the drag touches nothing else
     std::string task;         // the task moved
     bool temporary = false;   // added for the drag; gone when it ends
     bool moved = false;       // an update happened (a click moves nothing)

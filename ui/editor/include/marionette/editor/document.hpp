@@ -32,13 +32,17 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace marionette::editor {
 
 // Everything an undoable edit may change, as one value: restoring it restores the targets, the
-// configuration and the stack exactly. Structural edits keep such snapshots; a drag takes one at
-// its start, none per update (Document::snapshotCount counts them).
+// configuration and the stack exactly. Structural edits (tasks added, removed or reordered, clips,
+// limits, the anchor, the robot setup) keep such snapshots. The hot edits (a drag, a target moved
+// or turned, a joint set, a pose pasted, keys moved) take none: their commands keep the
+// evaluation and only the authored tasks, the one key or the key times they touched
+// (Document::snapshotCount counts the snapshots).
 struct DocumentState {
     StackDocument stack;     // authored: the tasks with their rest targets, the solver options
     std::vector<Clip> clips; // authored
@@ -61,6 +65,9 @@ enum class PinMode { Position, Orientation, Pose };
 // lowest level then holds wherever the tasks above leave it free; or a lock, which holds the
 // joint exactly. Without a rest-pose task in the stack a value can only be locked.
 enum class JointValueMode { RestTarget, Lock };
+
+class PoseEditCommand;
+class KeyTimesCommand;
 
 class Document : public QObject {
     Q_OBJECT
@@ -279,19 +286,27 @@ private:
     void updateKinematics();
     // Builds the state an edit leads to: `edit` changes a copy, then the shown stack is re-solved.
     DocumentState solvedState(DocumentState state);
-    // After an edit of state.q or state.shown's targets: the edit goes where editScope() says.
-    void placeEdit(DocumentState& state) const;
+    // ---- the hot edits of the pose (documentpose.cpp) ----
+    struct PoseSide;
+    friend class PoseEditCommand;
+    friend class KeyTimesCommand;
+    PoseSide poseSide() const; // the evaluation now; nothing authored
+    void solvePose(PoseSide& side, const SolverOptions& options);
+    // After an edit of after.q or after.shown's targets: the edit goes where editScope() says,
+    // and both sides record the authored parts it touches.
+    void placePoseEdit(PoseSide& before, PoseSide& after) const;
+    void applyPoseSide(const PoseSide& side);
+    void pushPoseEdit(const QString& text, PoseSide before, PoseSide after, int kind = 0, int dragId = 0);
+    // Sets the times of keys of a clip (id → s) and sorts its keys.
+    void applyKeyTimes(const std::string& clipId, const std::vector<std::pair<std::string, double>>& times);
     // The shown stack from the authored one and the clip at the current time (targets only).
     void reevaluateTargets();
     struct Drag;
-    void pushState(const QString& text, DocumentState after, int mergeKind = 0, int dragId = 0);
-    void pushCommand(const QString& text, DocumentState before, DocumentState after);
+    void pushState(const QString& text, DocumentState after);
+    // m_lastSolve for the restored m_q: `solve` when it gave m_q, else the residuals at m_q
+    void restoreSolve(const std::optional<SolveResult>& solve);
     std::string freshTaskId(const std::string& stem) const;
-    Task* findTask(DocumentState& state, const std::string& id);
     Clip* currentClip(DocumentState& state) const;
-    // With a current clip: keys the state's pose (auto-key) or updates the selected key; false
-    // when no key took it.
-    bool recordKey(DocumentState& state) const;
     // One undo entry changing the keys `ids` of the current clip; `edit` says whether it changed one.
     void editKeys(const std::vector<std::string>& ids, const QString& text, const std::function<bool(Keyframe&)>& edit);
 
