@@ -1,4 +1,6 @@
 // The project file: reading (with migration and URDF change detection), writing, saving.
+// Over 600 lines on purpose: each member's reading, migration and writing stay together, so that
+// a change of the format touches one file.
 
 #include "marionette/project.hpp"
 

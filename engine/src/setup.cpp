@@ -1,4 +1,6 @@
 // Automatic robot setup: classification, roles, ground, anchor, support polygon, default stack.
+// Over 600 lines on purpose: these are one pass over the robot, each step reading the previous
+// steps' results.
 //
 // The roles come from the tree at the zero pose: an "end" is the child link of a movable joint
 // with no movable joint below it (a gripper's fingers do not count), its "body" the links fixed to

@@ -1,4 +1,5 @@
-// The whole-body solver. Every decomposition lives in this translation unit.
+// The whole-body solver. Every decomposition lives in this translation unit, so that only this
+// file pays Eigen's decompositions' compile time (about a minute); hence its length.
 //
 // One iteration (listing 5.2 with the extensions of chapters 5–7):
 //   for each level, loop closures first:

@@ -1,3 +1,7 @@
+// The stack format: reading, with errors that name the file, the task and the member, and
+// writing. Over 600 lines on purpose: each member of each task kind is read and written side by
+// side, so that the reader and the writer cannot drift apart.
+
 #include "marionette/stack_json.hpp"
 
 #include "marionette/input.hpp"

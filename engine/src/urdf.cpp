@@ -1,5 +1,7 @@
 // URDF loading: a validation pass over the XML (for messages that name the element and its
 // line), then the model read from the same document, the link tree in depth-first pre-order.
+// Over 600 lines on purpose: both passes walk the same elements, and one file keeps each rule next
+// to the message that reports its breach.
 
 #include "marionette/urdf.hpp"
 

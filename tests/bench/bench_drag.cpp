@@ -315,7 +315,7 @@ void dragStepInTheWindow(benchmark::State& state, QSize size)
         return;
     }
     postMouse(viewport, QEvent::MouseButtonPress, *grab, Qt::LeftButton);
-    if (!processUntil([&] { return viewport.toolState() == Viewport::ToolState::Dragging; }, 5000)) {
+    if (!processUntil([&] { return viewport.toolState() == Viewport::ToolState::DraggingPoint; }, 5000)) {
         state.SkipWithError("a press on the right hand started no drag");
         return;
     }

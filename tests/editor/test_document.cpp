@@ -13,6 +13,7 @@
 #include <marionette/editor/exportdialog.hpp>
 #include <marionette/editor/mainwindow.hpp>
 #include <marionette/editor/panels.hpp>
+#include <marionette/editor/posetool.hpp>
 #include <marionette/editor/viewport.hpp>
 #include <marionette/kinematics.hpp>
 #include <marionette/project.hpp>
@@ -51,6 +52,7 @@ private slots:
     void dragLeavesNoStiffLink();
     void dragUpdateCopiesNoProject();
     void hotEditsCopyNoProject_data();
+    void poseToolStatesWithoutAWidget();
     void hotEditsCopyNoProject();
     void ringOnPositionTaskIsOneLabelledStep();
     void undoRefreshesResidualsAndSolver();
@@ -383,16 +385,20 @@ void TestDocument::hotEditsCopyNoProject()
     document.moveTarget(moved, document.stack().find(moved)->targetPosition + Eigen::Vector3d(0.0, 0.0, 0.01));
     const int elbow = document.model().findDof("r_elbow");
     QVERIFY(elbow >= 0);
+    document.beginGesture(); // a slider's drag
     for (int i = 1; i <= 5; ++i)
-        document.setJointValue(elbow, document.configuration()[elbow] + 0.02, false, 7);
+        document.setJointValue(elbow, document.configuration()[elbow] + 0.02, false);
+    document.endGesture();
     Eigen::VectorXd pasted = document.configuration();
     pasted[elbow] += 0.05;
     document.setPose(pasted, QStringLiteral("Paste pose"));
     int entries = 4;
     if (const Clip* clip = document.currentClip(); clip && clip->keyframes.size() > 2) {
         document.selectKeys({clip->keyframes[1].id});
+        document.beginGesture(); // a drag of the key's marker
         for (int i = 1; i <= 3; ++i)
-            document.moveKeys({clip->keyframes[1].id}, 0.01, 11);
+            document.moveKeys({clip->keyframes[1].id}, 0.01);
+        document.endGesture();
         entries = 5;
     }
     QCOMPARE(Document::snapshotCount() - snapshots, 0LL);
@@ -415,6 +421,105 @@ void TestDocument::hotEditsCopyNoProject()
     QVERIFY(!document.saveCopy(redone));
     QCOMPARE(readAll(redone), readAll(edited));
     QCOMPARE(Document::snapshotCount() - snapshots, 0LL);
+}
+
+void TestDocument::poseToolStatesWithoutAWidget()
+{
+    // the pose tool is driven through its events alone: no widget, a stand-in for picking that
+    // finds the right hand near the pixel it projects to and the background elsewhere
+    auto opened = Document::open(samplePath("kid_wave.marionette"));
+    QVERIFY(opened);
+    Document& document = **opened;
+    const int hand = document.model().findLink("r_hand");
+    PoseTool* toolPointer = nullptr;
+    PoseTool tool(PoseTool::View{[] { return QSize(800, 600); },
+                                 [&](const QPointF& position) -> std::optional<render::PickResult> {
+                                     const Eigen::Vector3d point = document.linkInWorld(hand).translation();
+                                     const auto pixel = toolPointer->project(point);
+                                     if (!pixel || QLineF(*pixel, position).length() > 6.0)
+                                         return std::nullopt;
+                                     render::PickResult hit;
+                                     hit.link = hand;
+                                     hit.pointInWorld = point;
+                                     return hit;
+                                 },
+                                 [] { return false; }});
+    toolPointer = &tool;
+    tool.setDocument(&document);
+    render::Camera& camera = tool.camera();
+    camera.target = document.linkInWorld(hand).translation();
+    camera.distance = 1.5;
+    const QPointF onHand = *tool.project(document.linkInWorld(hand).translation());
+    const QPointF background = onHand + QPointF(200, 150);
+    using Type = PointerEvent::Type;
+
+    // hovering the hand, then a click on it: selected, nothing else changes
+    tool.handle(tool.pointer(Type::Move, onHand));
+    QCOMPARE(tool.state(), PoseTool::State::Hovering);
+    QCOMPARE(tool.hoveredLink(), hand);
+    const Eigen::VectorXd before = document.configuration();
+    const std::size_t tasks = document.stack().tasks.size();
+    tool.handle(tool.pointer(Type::Press, onHand, Qt::LeftButton));
+    QCOMPARE(tool.state(), PoseTool::State::DraggingPoint);
+    tool.handle(tool.pointer(Type::Release, onHand, Qt::LeftButton));
+    QCOMPARE(document.selectedLink(), hand);
+    QCOMPARE(document.undoStack()->count(), 0);
+    QVERIFY(document.configuration() == before);
+    QCOMPARE(document.stack().tasks.size(), tasks);
+
+    // a drag moves the body through the document's session; Esc puts everything back
+    tool.handle(tool.pointer(Type::Press, onHand, Qt::LeftButton));
+    for (int i = 1; i <= 5; ++i)
+        tool.handle(tool.pointer(Type::Move, onHand + QPointF(8 * i, -5 * i), Qt::LeftButton));
+    QVERIFY(document.configuration() != before);
+    QVERIFY(document.isDragging());
+    QVERIFY(tool.keyPress(Qt::Key_Escape));
+    QCOMPARE(tool.state(), PoseTool::State::Idle);
+    QVERIFY(!document.isDragging());
+    QVERIFY(document.configuration() == before);
+    QCOMPARE(document.undoStack()->count(), 0);
+
+    // the same drag let go: one undo entry, the tool hovering or idle again
+    tool.handle(tool.pointer(Type::Press, onHand, Qt::LeftButton));
+    for (int i = 1; i <= 5; ++i)
+        tool.handle(tool.pointer(Type::Move, onHand + QPointF(8 * i, -5 * i), Qt::LeftButton));
+    tool.handle(tool.pointer(Type::Release, onHand + QPointF(40, -25), Qt::LeftButton));
+    QVERIFY(!tool.busy());
+    QCOMPARE(document.undoStack()->count(), 1);
+    QVERIFY(document.configuration() != before);
+
+    // R held: the same press turns the hand instead
+    QVERIFY(tool.keyPress(Qt::Key_R));
+    const QPointF handNow = *tool.project(document.linkInWorld(hand).translation());
+    tool.handle(tool.pointer(Type::Press, handNow, Qt::LeftButton));
+    QCOMPARE(tool.state(), PoseTool::State::Rotating);
+    tool.keyPress(Qt::Key_Escape);
+    tool.keyRelease(Qt::Key_R);
+
+    // the background orbits; Esc gives the camera back
+    const double azimuth = camera.azimuth;
+    tool.handle(tool.pointer(Type::Press, background, Qt::LeftButton));
+    QCOMPARE(tool.state(), PoseTool::State::Orbiting);
+    tool.handle(tool.pointer(Type::Move, background + QPointF(50, 0), Qt::LeftButton));
+    QVERIFY(std::abs(camera.azimuth - (azimuth - 20.0)) < 1e-9);
+    tool.abort();
+    QCOMPARE(camera.azimuth, azimuth);
+    tool.handle(tool.pointer(Type::Release, background + QPointF(50, 0), Qt::LeftButton));
+
+    // a right click without moving asks for the menu over what is under it; a right drag pans
+    QSignalSpy menu(&tool, &PoseTool::contextMenuRequested);
+    tool.handle(tool.pointer(Type::Press, handNow, Qt::RightButton));
+    QCOMPARE(tool.state(), PoseTool::State::Panning);
+    tool.handle(tool.pointer(Type::Release, handNow, Qt::RightButton));
+    QCOMPARE(menu.count(), 1);
+    QCOMPARE(menu.front().at(1).toInt(), hand);
+    const Eigen::Vector3d target = camera.target;
+    tool.handle(tool.pointer(Type::Press, background, Qt::RightButton));
+    tool.handle(tool.pointer(Type::Move, background + QPointF(30, 0), Qt::RightButton));
+    tool.handle(tool.pointer(Type::Release, background + QPointF(30, 0), Qt::RightButton));
+    QVERIFY((camera.target - target).norm() > 1e-3);
+    QCOMPARE(menu.count(), 1);
+    QCOMPARE(document.undoStack()->count(), 1);
 }
 
 void TestDocument::ringOnPositionTaskIsOneLabelledStep()

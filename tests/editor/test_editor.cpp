@@ -20,6 +20,7 @@
 #include <QMessageBox>
 #include <QMimeData>
 #include <QStandardPaths>
+#include <QSlider>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTimer>
@@ -45,6 +46,7 @@ private slots:
     void badFilesLeaveTheDocumentIntact();
     void saveAndReopen();
     void mirrorPose();
+    void sliderDragIsOneUndoEntry();
     void rotateDragTurnsTheTool();
     void gizmoArrowMovesTheTargetAlongItsAxis();
     void gizmoRingTurnsTheTargetAboutItsAxis();
@@ -240,7 +242,7 @@ void TestEditor::dragPreviewRefinesWhenTheMouseRests()
         viewport.repaint(); // the frame now, before the event loop could see the mouse rest
     };
     QTest::mousePress(&viewport, Qt::LeftButton, Qt::NoModifier, from);
-    QCOMPARE(viewport.toolState(), Viewport::ToolState::Dragging);
+    QCOMPARE(viewport.toolState(), Viewport::ToolState::DraggingPoint);
     QVERIFY(!viewport.interactive()); // pressed, not yet moved: full quality
     for (int i = 1; i <= 8; ++i)
         moveTo(from + QPoint(6 * i, 0));
@@ -251,7 +253,7 @@ void TestEditor::dragPreviewRefinesWhenTheMouseRests()
 
     // the mouse rests, the button still held: a full-quality frame, the panels shown as they are
     QTRY_VERIFY_WITH_TIMEOUT(!viewport.interactive(), 5 * Viewport::settleMs);
-    QCOMPARE(viewport.toolState(), Viewport::ToolState::Dragging);
+    QCOMPARE(viewport.toolState(), Viewport::ToolState::DraggingPoint);
     QTRY_COMPARE(viewport.lastFrameScale(), 1.0);
     QVERIFY(joints.updatesEnabled());
     QVERIFY2(jointPanelShows(joints, document.configuration(), &why), qPrintable(why));
@@ -453,6 +455,36 @@ void TestEditor::mirrorPose()
     QCOMPARE(document.configuration()[left], leftValue);
 }
 
+void TestEditor::sliderDragIsOneUndoEntry()
+{
+    // a joint's slider dragged through many values: one undo entry, which gives the value back
+    Window w;
+    QVERIFY(w.open(QString::fromStdString(test::robotPath("kid/kid.urdf"))));
+    Document& document = w.document();
+    const int dof = document.model().findDof("head_yaw");
+    auto* slider = qobject_cast<QSlider*>(w.window.jointPanel()->table()->cellWidget(dof, JointPanel::Slider));
+    QVERIFY(slider);
+    const double before = document.configuration()[dof];
+    const int entries = document.undoStack()->count();
+    slider->setSliderDown(true); // pressed
+    for (int step = 1; step <= 12; ++step)
+        slider->setValue(slider->value() + 15);
+    slider->setSliderDown(false); // released
+    QVERIFY(std::abs(document.configuration()[dof] - before) > 0.1);
+    QCOMPARE(document.undoStack()->count(), entries + 1);
+    QVERIFY(!document.inGesture());
+    document.undoStack()->undo();
+    QCOMPARE(document.configuration()[dof], before);
+    // a second drag is an entry of its own
+    slider->setSliderDown(true);
+    slider->setValue(slider->value() - 30);
+    slider->setSliderDown(false);
+    slider->setSliderDown(true);
+    slider->setValue(slider->value() - 30);
+    slider->setSliderDown(false);
+    QCOMPARE(document.undoStack()->count(), entries + 2);
+}
+
 void TestEditor::rotateDragTurnsTheTool()
 {
     Window w;
@@ -591,7 +623,7 @@ void TestEditor::gizmoArrowMovesTheTargetAlongItsAxis()
     const int undoBefore = document.undoStack()->count();
     const double metres = 50.0 * viewport.metresPerPixel(*center);
     drag(&viewport, grab->toPoint(), grab->toPoint() - QPoint(0, 50));
-    QCOMPARE(viewport.toolState(), Viewport::ToolState::Idle);
+    QCOMPARE(viewport.toolState(), Viewport::ToolState::Hovering); // released over the arrow
     const Task* task = document.stack().find(document.selectedTask());
     QVERIFY2(task, "the drag selected no task");
     QCOMPARE(task->link, hand);
@@ -678,7 +710,7 @@ void TestEditor::gizmoDragAbortsWithEscape()
     const std::size_t tasksBefore = document.stack().tasks.size();
     const int undoBefore = document.undoStack()->count();
     QTest::mousePress(&viewport, Qt::LeftButton, Qt::NoModifier, grab->toPoint());
-    QCOMPARE(viewport.toolState(), Viewport::ToolState::Dragging);
+    QCOMPARE(viewport.toolState(), Viewport::ToolState::DraggingGizmo);
     const QPointF at = *grab + QPointF(-30, 20);
     QMouseEvent move(QEvent::MouseMove, at, viewport.mapToGlobal(at), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
     QApplication::sendEvent(&viewport, &move);

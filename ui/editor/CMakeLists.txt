@@ -7,6 +7,11 @@ add_library(marionette_editor STATIC
   include/marionette/editor/document.hpp
   include/marionette/editor/viewport.hpp
   include/marionette/editor/panels.hpp
+  include/marionette/editor/taskpanel.hpp
+  include/marionette/editor/jointpanel.hpp
+  include/marionette/editor/robottree.hpp
+  include/marionette/editor/propertiespanel.hpp
+  include/marionette/editor/solverpanel.hpp
   include/marionette/editor/mainwindow.hpp
   include/marionette/editor/support.hpp
   include/marionette/editor/analysis.hpp
@@ -21,7 +26,13 @@ add_library(marionette_editor STATIC
   src/documentclips.cpp
   src/documentpose.cpp
   src/documentinternal.hpp
+  include/marionette/editor/posetool.hpp
+  src/posetool.cpp
+  src/gizmo.hpp
+  src/gizmo.cpp
   src/viewport.cpp
+  src/viewportscene.hpp
+  src/viewportscene.cpp
   src/taskpanel.cpp
   src/jointpanel.cpp
   src/robottree.cpp

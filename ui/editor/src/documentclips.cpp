@@ -298,7 +298,7 @@ private:
     int m_dragId;
 };
 
-void Document::moveKeys(const std::vector<std::string>& ids, double delta, int dragId)
+void Document::moveKeys(const std::vector<std::string>& ids, double delta)
 {
     const Clip* clip = currentClip();
     if (!clip || ids.empty() || !std::isfinite(delta))
@@ -329,7 +329,7 @@ void Document::moveKeys(const std::vector<std::string>& ids, double delta, int d
         if (times[i] - times[i - 1] < 1e-9)
             return; // two keys would share a time: the move stops short of it
     m_undo.push(new KeyTimesCommand(*this, before.size() == 1 ? tr("Move key") : tr("Move %1 keys").arg(before.size()), clip->id,
-                                    std::move(before), std::move(after), dragId));
+                                    std::move(before), std::move(after), m_gesture));
 }
 
 void Document::applyKeyTimes(const std::string& clipId, const std::vector<std::pair<std::string, double>>& times)

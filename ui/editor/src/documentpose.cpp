@@ -453,7 +453,17 @@ void Document::rotateTarget(const std::string& taskId, const Eigen::Quaterniond&
         emit message(tr("%1 now holds its orientation as well as its position (a pose task); undo to make it a position task again").arg(name));
 }
 
-void Document::setJointValue(int dof, double value, bool resolve, int dragId)
+void Document::beginGesture()
+{
+    m_gesture = ++m_gestureCount;
+}
+
+void Document::endGesture()
+{
+    m_gesture = 0;
+}
+
+void Document::setJointValue(int dof, double value, bool resolve)
 {
     if (dof < 0 || dof >= m_model->dofCount() || !std::isfinite(value))
         return;
@@ -499,7 +509,7 @@ void Document::setJointValue(int dof, double value, bool resolve, int dragId)
         }
     }
     placePoseEdit(before, after);
-    pushPoseEdit(text, std::move(before), std::move(after), JointValueKind, dragId);
+    pushPoseEdit(text, std::move(before), std::move(after), JointValueKind, m_gesture);
     if (newlyLocked)
         emit message(m_jointValueMode == JointValueMode::Lock
                          ? tr("%1 is locked at the value you set; unlock it in the joint panel to let the solver move it").arg(name)

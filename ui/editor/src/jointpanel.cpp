@@ -1,5 +1,5 @@
 // The joint panel: values, sliders, soft limits, locks and weights per degree of freedom.
-#include "marionette/editor/panels.hpp"
+#include "marionette/editor/jointpanel.hpp"
 
 #include "marionette/editor/document.hpp"
 
@@ -114,8 +114,15 @@ void JointPanel::rebuild()
 
         auto* slider = new QSlider(Qt::Horizontal);
         slider->setRange(0, 1000);
-        connect(slider, &QSlider::sliderPressed, this, [this] { m_sliderDrag = 1 + (m_sliderDrag + 1) % 100000; });
-        connect(slider, &QSlider::sliderReleased, this, [this] { m_sliderDrag = 0; });
+        // one drag of the slider, one undo entry
+        connect(slider, &QSlider::sliderPressed, this, [this] {
+            if (m_document)
+                m_document->beginGesture();
+        });
+        connect(slider, &QSlider::sliderReleased, this, [this] {
+            if (m_document)
+                m_document->endGesture();
+        });
         connect(slider, &QSlider::valueChanged, this, [this, d](int position) {
             if (m_updating)
                 return;
@@ -123,7 +130,7 @@ void JointPanel::rebuild()
             const double upper = m_document->upperLimits()[d];
             const double lo = std::isfinite(lower) ? lower : -M_PI;
             const double hi = std::isfinite(upper) ? upper : M_PI;
-            m_document->setJointValue(d, lo + (hi - lo) * position / 1000.0, m_keepTasks->isChecked(), m_sliderDrag ? 50000 + m_sliderDrag : 0);
+            m_document->setJointValue(d, lo + (hi - lo) * position / 1000.0, m_keepTasks->isChecked());
         });
         m_table->setCellWidget(d, Slider, slider);
 

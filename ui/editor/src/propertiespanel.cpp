@@ -1,5 +1,5 @@
 // The properties of the selected link, task or keys.
-#include "marionette/editor/panels.hpp"
+#include "marionette/editor/propertiespanel.hpp"
 
 #include "marionette/editor/document.hpp"
 #include "marionette/editor/wording.hpp"

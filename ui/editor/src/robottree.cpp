@@ -1,5 +1,5 @@
 // The robot tree: links and joints, with pins and the anchor.
-#include "marionette/editor/panels.hpp"
+#include "marionette/editor/robottree.hpp"
 
 #include "marionette/editor/document.hpp"
 

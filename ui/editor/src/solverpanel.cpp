@@ -1,5 +1,5 @@
 // The solver status: the last solve's verdict, levels and residuals.
-#include "marionette/editor/panels.hpp"
+#include "marionette/editor/solverpanel.hpp"
 
 #include "marionette/editor/document.hpp"
 #include "marionette/editor/wording.hpp"

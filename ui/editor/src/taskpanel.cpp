@@ -1,5 +1,5 @@
 // The task stack panel: the tree of priority levels and tasks, and its buttons.
-#include "marionette/editor/panels.hpp"
+#include "marionette/editor/taskpanel.hpp"
 
 #include "marionette/editor/document.hpp"
 #include "marionette/editor/wording.hpp"

@@ -327,7 +327,7 @@ void TimelineView::mousePressEvent(QMouseEvent* event)
         m_document->selectKeys(selection);
         m_gesture = Gesture::MoveKeys;
         m_movedBy = 0.0;
-        m_dragId = ++m_dragCounter;
+        m_document->beginGesture(); // one drag of the markers, one undo entry
     } else if (event->position().y() <= rulerHeight() + 6) {
         m_gesture = Gesture::Scrub;
         if (m_playback)
@@ -358,7 +358,7 @@ void TimelineView::mouseMoveEvent(QMouseEvent* event)
             const std::vector<std::string> ids = m_document->selectedKeys();
             const Keyframe* key = c->findKeyframe(m_pressKey);
             const double before = key ? key->time : 0.0;
-            m_document->moveKeys(ids, wanted - m_movedBy, m_dragId);
+            m_document->moveKeys(ids, wanted - m_movedBy);
             const Clip* after = clip();
             const Keyframe* moved = after ? after->findKeyframe(m_pressKey) : nullptr;
             if (moved)
@@ -400,8 +400,9 @@ void TimelineView::mouseReleaseEvent(QMouseEvent* event)
         if ((event->position() - m_pressPosition).manhattanLength() < 3)
             m_document->setCurrentTime(snap(m_pressTime)); // a click on the track moves the time there
     }
+    if (m_gesture == Gesture::MoveKeys)
+        m_document->endGesture();
     m_gesture = Gesture::None;
-    m_dragId = 0;
     update();
 }
 

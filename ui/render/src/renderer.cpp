@@ -1,5 +1,7 @@
 // The OpenGL 3.3 core renderer: every GL call goes through a glad context table loaded from the
 // current context's getProcAddress (never a gl* symbol), so Qt's libOpenGL and OSMesa coexist.
+// Over 600 lines on purpose: the shaders, buffers and passes share that one table and the GL
+// state each pass leaves for the next; split, every part would have to know the others' state.
 
 #include "marionette/render/renderer.hpp"
 

@@ -145,6 +145,14 @@ public:
     // cancel (Esc): everything as before the drag, no undo entry.
     void cancelDrag();
     bool isDragging() const { return m_drag != nullptr; }
+
+    // ---- gestures: a slider's or the key markers' drag, one undo entry ----
+    // Between beginGesture and endGesture, the joint values set (setJointValue) merge into one
+    // undo entry, and so do the key moves (moveKeys). The document mints the entry's identity;
+    // widgets only say when the gesture starts and ends.
+    void beginGesture();
+    void endGesture();
+    bool inGesture() const { return m_gesture != 0; }
     std::string dragTask() const;
     // How many full snapshots of the document state were taken so far (for tests and benchmarks:
     // a drag update takes none).
@@ -181,7 +189,9 @@ public:
     // Sets one joint value (rad or m) as the user's: it becomes the joint's rest target or its
     // locked value (jointValueMode()), where editScope() says, in one undo entry. With `resolve`
     // the stack is solved again so that pinned tasks hold, with the joint kept as set.
-    void setJointValue(int dof, double value, bool resolve = false, int dragId = 0);
+    // During a gesture (beginGesture … endGesture: a slider's drag) the values set merge into one
+    // undo entry.
+    void setJointValue(int dof, double value, bool resolve = false);
     JointValueMode jointValueMode() const { return m_jointValueMode; }
     void setJointValueMode(JointValueMode mode) { m_jointValueMode = mode; }
     // The rest target of a degree of freedom in force now (rad or m): the first enabled
@@ -237,9 +247,9 @@ public:
     // time, keeping its interpolation). Returns the key's id.
     std::string addKey(double time);
     void removeKeys(const std::vector<std::string>& ids);
-    // Moves keys by `delta` seconds, inside the clip and never onto another key; calls with the
-    // same non-zero `dragId` merge (one drag of the markers = one entry).
-    void moveKeys(const std::vector<std::string>& ids, double delta, int dragId = 0);
+    // Moves keys by `delta` seconds, inside the clip and never onto another key; the moves of one
+    // gesture (a drag of the markers) merge into one undo entry.
+    void moveKeys(const std::vector<std::string>& ids, double delta);
     void setKeyTime(const std::string& id, double time);
     void setKeyInterpolation(const std::vector<std::string>& ids, Interpolation interpolation);
     void setKeySpace(const std::vector<std::string>& ids, InterpolationSpace space);
@@ -336,6 +346,8 @@ private:
     JointValueMode m_jointValueMode = JointValueMode::RestTarget;
     std::vector<std::string> m_selectedKeys;
     int m_revision = 0;
+    int m_gesture = 0;       // the gesture now; 0: none
+    int m_gestureCount = 0;  // gestures so far
 };
 
 // A key holding the stack's targets and active tasks as they are in `stack`, with `q`.

@@ -129,8 +129,6 @@ private:
     QPointF m_lastPosition;
     double m_pressTime = 0.0;
     double m_movedBy = 0.0; // s, applied so far in this key drag
-    int m_dragId = 0;
-    int m_dragCounter = 0;
     std::string m_pressKey;
     std::vector<Keyframe> m_clipboard;
 };

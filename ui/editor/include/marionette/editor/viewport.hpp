@@ -3,10 +3,12 @@
 // camera moves and document edits. Hardware OpenGL through a QOpenGLWidget when Qt offers a
 // context; OSMesa images otherwise (QT_QPA_PLATFORM=offscreen, no GL driver).
 //
-// The tool is a state machine (idle/hovering → dragging | orbiting | panning, Esc aborts);
-// picking is CPU ray casting, so tests drive it with synthetic events. The selected link carries
-// a gizmo (arrows, plane squares or rings) whose handles are picked in widget pixels.
+// The interaction is the pose tool's (posetool.hpp), a state machine the widget feeds one event at
+// a time; picking is CPU ray casting, so tests drive it with synthetic events. The selected link
+// carries the tool's gizmo (arrows, plane squares or rings), picked in widget pixels. The scene
+// is built apart (viewportscene.cpp), and so is the gizmo's geometry (gizmo.cpp).
 
+#include <marionette/editor/posetool.hpp>
 #include <marionette/kinematics.hpp>
 #include <marionette/render/camera.hpp>
 #include <marionette/render/meshcache.hpp>
@@ -61,13 +63,10 @@ class Viewport : public QWidget {
 
 public:
     enum class Backend { Hardware, Software };
-    enum class ToolState { Idle, Dragging, Orbiting, Panning };
-    // axis a drag is held to (world frame); None moves in the plane facing the camera
-    enum class Constraint { None, X, Y, Z, Horizontal };
-    // what the gizmo on the selected link offers: arrows and plane squares, or rings (W / E)
-    enum class GizmoMode { Translate, Rotate };
-    // a gizmo handle; axes and rings are world axes, a plane is named by the two axes it spans
-    enum class GizmoHandle { None, AxisX, AxisY, AxisZ, PlaneYZ, PlaneZX, PlaneXY, RingX, RingY, RingZ };
+    using ToolState = PoseTool::State;
+    using Constraint = DragConstraint;
+    using GizmoMode = editor::GizmoMode;
+    using GizmoHandle = editor::GizmoHandle;
 
     explicit Viewport(QWidget* parent = nullptr);
     ~Viewport() override;
@@ -79,7 +78,7 @@ public:
     // Whether frames are drawn on the CPU: the software path, or OpenGL through Mesa's llvmpipe,
     // softpipe or swrast (known once the first frame is drawn).
     bool cpuRasterised() const;
-    const render::Camera& camera() const { return m_camera; }
+    const render::Camera& camera() const { return m_tool.camera(); }
     void setCamera(const render::Camera& camera);
     void setViewPreset(const QString& name); // front, back, side, top, iso
     void frameRobot();                       // the whole robot fills the view
@@ -87,15 +86,16 @@ public:
 
     const ViewportOptions& options() const { return m_options; }
     void setOptions(const ViewportOptions& options);
-    void setConstraint(Constraint constraint) { m_constraint = constraint; }
-    Constraint constraint() const { return m_constraint; }
-    ToolState toolState() const { return m_state; }
+    void setConstraint(Constraint constraint) { m_tool.setConstraint(constraint); }
+    Constraint constraint() const { return m_tool.constraint(); }
+    const PoseTool& tool() const { return m_tool; }
+    ToolState toolState() const { return m_tool.state(); }
     // Frames drawn as during a drag (single-sampled; on a CPU rasteriser at a lower resolution
     // when slow) while something else moves the robot, such as playback.
     void setInteractive(bool on);
     // Whether frames are previews now: while interactive, or while the mouse moves in a drag,
     // orbit or pan. A mouse resting settleMs (button held or not) gets a full-quality frame.
-    bool interactive() const { return m_interactive || (m_state != ToolState::Idle && m_moving); }
+    bool interactive() const { return m_interactive || (m_tool.busy() && m_moving); }
     static constexpr int settleMs = 150;
     // Previews slower than `ms` to draw (with OpenGL: from paintGL to the swap, the window's
     // composition included) are drawn at a lower resolution next, in steps down to half the
@@ -105,12 +105,12 @@ public:
     double previewBudget() const { return m_previewBudgetMs; }
     // The fraction of the width and height the last frame was drawn at (1: full resolution).
     double lastFrameScale() const { return m_lastFrameScale; }
-    int hoveredLink() const { return m_hoverLink; }
+    int hoveredLink() const { return m_tool.hoveredLink(); }
 
-    GizmoMode gizmoMode() const { return m_gizmoMode; }
+    GizmoMode gizmoMode() const { return m_tool.gizmoMode(); }
     void setGizmoMode(GizmoMode mode);
     // The handle under the mouse, or the one being dragged; None otherwise.
-    GizmoHandle hoveredHandle() const { return m_hoverHandle; }
+    GizmoHandle hoveredHandle() const { return m_tool.hoveredHandle(); }
     // Where the gizmo sits (world, m): on the selected link, at the point its drag task acts on,
     // else at the link origin; nullopt when no link is selected or the gizmo is hidden.
     std::optional<Eigen::Vector3d> gizmoCenter() const;
@@ -178,16 +178,7 @@ private:
     void adaptPreviewScale(double frameMs);
     void drawOverlayText(QPainter& painter) const;
     std::optional<render::PickResult> pickAt(const QPointF& position) const;
-    Eigen::Vector3d pointOnDragPlane(const QPointF& position) const;
-    void abortDrag();
     void placeGhosts();
-    // the gizmo: the task its drags move, its handles in widget pixels, its drawing and its drag
-    const Task* gizmoTask() const;
-    std::vector<QPointF> handleOutline(GizmoHandle handle) const;
-    double handleDistance(GizmoHandle handle, const QPointF& position) const;
-    void addGizmo(render::Scene& scene) const;
-    void startGizmoDrag(GizmoHandle handle, const QPointF& position);
-    void dragGizmo(const QPointF& position);
 
     Document* m_document = nullptr;
     Backend m_backend = Backend::Software;
@@ -197,7 +188,6 @@ private:
     std::unique_ptr<render::MeshLoadJob> m_loadJob;
     QTimer m_loadPoll;
     std::shared_ptr<const render::RobotVisuals> m_visuals;
-    render::Camera m_camera;
     // deg about world +z: where the robot faces, added to the view presets' azimuths (0 when it
     // faces +x, as most URDFs do, or has no two feet)
     double m_facing = 0.0;
@@ -214,30 +204,7 @@ private:
     bool m_moving = false; // the mouse moved in a drag, orbit or pan within settleMs
     QTimer m_settle;
 
-    // tool state
-    ToolState m_state = ToolState::Idle;
-    Constraint m_constraint = Constraint::None;
-    int m_hoverLink = -1;
-    QPointF m_pressPosition;
-    QPointF m_lastPosition;
-    render::Camera m_pressCamera;
-    std::string m_dragTask;
-    Eigen::Vector3d m_dragPlanePoint;    // world, the grabbed point when the drag started
-    Eigen::Vector3d m_dragStartTarget;   // world, the task's target when the drag started
-    bool m_rotateKey = false;            // R held: a drag turns the grabbed link instead
-    bool m_rotating = false;
-    QPointF m_rotateCenter;              // pixel of the effector the rotation turns about
-    Eigen::Quaterniond m_dragStartOrientation = Eigen::Quaterniond::Identity(); // world
-
-    // gizmo
-    GizmoMode m_gizmoMode = GizmoMode::Translate;
-    GizmoHandle m_hoverHandle = GizmoHandle::None;
-    GizmoHandle m_dragHandle = GizmoHandle::None; // None: the drag is not a gizmo drag
-    Eigen::Vector3d m_gizmoStartCenter = Eigen::Vector3d::Zero(); // world, at the press
-    Eigen::Vector3d m_gizmoGrab = Eigen::Vector3d::Zero();  // world: the grabbed point on the handle's line, plane or ring
-    bool m_gizmoEdgeOn = false;      // a ring seen edge-on turns by the mouse's travel along it
-    QPointF m_gizmoTangent;          // that ring's direction on screen at the grab (unit, pixels)
-    double m_gizmoRadiusPixels = 1.0;
+    PoseTool m_tool; // the interaction and the camera it moves
 
     // onion skinning
     std::vector<Ghost> m_ghosts;
