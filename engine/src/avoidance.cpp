@@ -23,6 +23,8 @@ ClosestPair closestPair(const Model& model, const CollisionModel& collision, Kin
             closest.distance = d.distance;
             closest.first = collision.pairs[d.pair].first;
             closest.second = collision.pairs[d.pair].second;
+            closest.pointOnFirst = d.pointOnFirst;
+            closest.pointOnSecond = d.pointOnSecond;
         }
     return closest;
 }
@@ -127,6 +129,8 @@ Result<SolveResult> AvoidingSolver::solve(const TaskStack& stack, const Eigen::V
             m_closest.distance = nearest->distance;
             m_closest.first = m_collision->pairs[nearest->pair].first;
             m_closest.second = m_collision->pairs[nearest->pair].second;
+            m_closest.pointOnFirst = nearest->pointOnFirst;
+            m_closest.pointOnSecond = nearest->pointOnSecond;
         }
         m_closest.constraints = static_cast<int>(m_stack.tasks.size() - userTasks);
         if (!added)

@@ -439,6 +439,14 @@ void pairDistances(const CollisionModel& collision, CollisionData& workspace, do
     }
 }
 
+std::string collisionModelKey(const Project& project, const std::string& projectPath)
+{
+    std::string key = projectPath + '|' + project.collision.srdf;
+    for (const auto& pair : project.collision.pairs)
+        key += '|' + pair.first + '/' + pair.second + '=' + (pair.enabled ? '1' : '0');
+    return key;
+}
+
 Result<CollisionModel> projectCollisionModel(const Project& project, const Model& model, const std::string& projectPath,
                                              const CollisionBuildOptions& options, std::vector<Warning>& warnings)
 {

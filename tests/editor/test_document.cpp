@@ -7,7 +7,10 @@
 #include "documenthelpers.hpp"
 #include "testsupport.hpp"
 
+#include <marionette/avoidance.hpp>
 #include <marionette/bake.hpp>
+#include <marionette/collision.hpp>
+#include <marionette/render/meshpoints.hpp>
 #include <marionette/editor/autosave.hpp>
 #include <marionette/editor/document.hpp>
 #include <marionette/editor/exportdialog.hpp>
@@ -53,6 +56,7 @@ private slots:
     void dragUpdateCopiesNoProject();
     void hotEditsCopyNoProject_data();
     void poseToolStatesWithoutAWidget();
+    void avoidanceRowTogglesAndShowsTheClosestPair();
     void hotEditsCopyNoProject();
     void ringOnPositionTaskIsOneLabelledStep();
     void undoRefreshesResidualsAndSolver();
@@ -234,26 +238,50 @@ void TestDocument::scrubbingLeavesTheProjectUnmodified()
 void TestDocument::previewEqualsBake_data()
 {
     QTest::addColumn<QString>("file");
+    QTest::addColumn<bool>("avoid"); // with self-collision avoidance on, as the bake then solves
     for (const char* name : {"kid_wave.marionette", "kid_squat.marionette", "kid_kick.marionette", "arm7_square.marionette"})
-        QTest::newRow(name) << samplePath(name);
+        QTest::newRow(name) << samplePath(name) << false;
+    // an arm passed through the torso: avoidance changes the bake, and the preview follows it
+    QTest::newRow("kid_arm_through_torso, avoiding") << QString::fromStdString(test::testDataPath("projects/kid_arm_through_torso.marionette")) << true;
 }
 
 void TestDocument::previewEqualsBake()
 {
     QFETCH(QString, file);
+    QFETCH(bool, avoid);
     auto loaded = loadProject(file.toStdString());
     QVERIFY(loaded);
     auto opened = Document::open(file);
     QVERIFY(opened);
     Document& document = **opened;
     Solver solver(loaded->model);
+    std::optional<AvoidingSolver> avoiding;
+    if (avoid) {
+        // as export and check do: the project's collision model, meshes read as hulls
+        document.setCollisionAvoidance(true, loaded->project.collision.margin);
+        loaded->project.collision.avoid = true;
+        std::vector<Warning> warnings;
+        CollisionBuildOptions options;
+        options.readMesh = render::meshPointsReader();
+        auto collision = projectCollisionModel(loaded->project, *loaded->model, file.toStdString(), options, warnings);
+        QVERIFY(collision);
+        avoiding.emplace(loaded->model, std::make_shared<const CollisionModel>(std::move(collision.value())), avoidanceSettingsOf(loaded->project));
+    }
     for (const Clip& clip : loaded->project.clips) {
         // the clip's own timing: the bake's easing of the ends (a retiming on top of the evaluator)
         // would put bake frame f at another clip time than the one scrubbed to
         BakeOptions ownTiming;
         ownTiming.keepEndVelocities = true;
-        auto baked = bakeClip(loaded->project, *loaded->model, clip, solverFunction(solver), ownTiming);
+        auto baked = bakeClip(loaded->project, *loaded->model, clip, avoiding ? avoidingSolverFunction(*avoiding) : solverFunction(solver), ownTiming);
         QVERIFY2(baked, baked ? "" : baked.error().message().c_str());
+        if (avoiding) {
+            // avoidance changes this clip's poses, so that the row compares what a solver without it would miss
+            auto plain = bakeClip(loaded->project, *loaded->model, clip, solverFunction(solver), ownTiming);
+            QVERIFY(plain);
+            const double changed = (plain->positions - baked->positions).cwiseAbs().maxCoeff();
+            qInfo("avoidance moves the bake by up to %.3g rad", changed);
+            QVERIFY(changed > 1e-3);
+        }
         document.setCurrentClip(clip.id);
         int solvedFrames = 0;
         for (int f = 0; f < baked->frameCount(); f += 10) {
@@ -520,6 +548,42 @@ void TestDocument::poseToolStatesWithoutAWidget()
     QVERIFY((camera.target - target).norm() > 1e-3);
     QCOMPARE(menu.count(), 1);
     QCOMPARE(document.undoStack()->count(), 1);
+}
+
+void TestDocument::avoidanceRowTogglesAndShowsTheClosestPair()
+{
+    // the task panel's self-collision row turns avoidance on as one undo entry; the solves then
+    // avoid as the bake does, the row names the closest pair and the viewport draws it
+    auto opened = Document::open(samplePath("kid_hug.marionette"));
+    QVERIFY(opened);
+    Document& document = **opened;
+    document.setCurrentTime(3.0); // the arms round the body
+    TaskTree tree;
+    tree.setDocument(&document);
+    QTreeWidgetItem* row = tree.topLevelItem(0);
+    QVERIFY2(row->text(0).startsWith("Self-collision"), qPrintable(row->text(0)));
+    QCOMPARE(row->checkState(0), Qt::Unchecked);
+    QVERIFY(row->text(3).isEmpty());
+    const int entries = document.undoStack()->count();
+    row->setCheckState(0, Qt::Checked);
+    QVERIFY(document.avoidsCollisions());
+    QCOMPARE(document.undoStack()->count(), entries + 1);
+    row = tree.topLevelItem(0);
+    QCOMPARE(row->checkState(0), Qt::Checked);
+    QVERIFY2(document.closestPair().first >= 0, "no pair within the influence distance");
+    QVERIFY2(row->text(3).contains(" / ") && row->text(3).endsWith("mm"), qPrintable(row->text(3)));
+    QVERIFY2(document.closestPair().distance >= document.collisionMargin() - 1e-3, qPrintable(QString::number(document.closestPair().distance)));
+    Viewport viewport;
+    viewport.resize(400, 300);
+    viewport.setDocument(&document);
+    viewport.waitForMeshes();
+    const std::size_t lines = viewport.scene().overlays.lines.size();
+    QVERIFY(lines > 0);
+    document.undoStack()->undo();
+    QVERIFY(!document.avoidsCollisions());
+    QCOMPARE(tree.topLevelItem(0)->checkState(0), Qt::Unchecked);
+    QVERIFY(tree.topLevelItem(0)->text(3).isEmpty());
+    QCOMPARE(viewport.scene().overlays.lines.size(), lines - 1);
 }
 
 void TestDocument::ringOnPositionTaskIsOneLabelledStep()

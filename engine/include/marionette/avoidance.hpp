@@ -30,6 +30,8 @@ struct AvoidanceSettings {
 struct ClosestPair {
     double distance = std::numeric_limits<double>::infinity(); // m; infinity when no pair is within the influence distance
     int first = -1, second = -1; // link indices
+    Eigen::Vector3d pointOnFirst = Eigen::Vector3d::Zero();  // the pair's witness points, root link frame (m)
+    Eigen::Vector3d pointOnSecond = Eigen::Vector3d::Zero();
     int constraints = 0;         // active constraints in the final solve
     int rounds = 0;              // solves made
 };

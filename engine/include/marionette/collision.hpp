@@ -137,6 +137,10 @@ bool linksInContact(const CollisionModel& collision, CollisionData& workspace, i
 
 struct Project;
 
+// What the collision model of a project depends on besides its robot: the project's path (an
+// SRDF is found relative to it), its SRDF and the user's pair choices. Equal keys, equal models.
+std::string collisionModelKey(const Project& project, const std::string& projectPath);
+
 // The collision model a project checks with: the analysis, the project's SRDF
 // (collision.srdf, relative to the project file at `projectPath`) and the user's pair choices.
 // Warnings (geometry left out, unknown links) go to `warnings`.

@@ -14,7 +14,6 @@
 #include <chrono>
 #include <mutex>
 #include <optional>
-#include <sstream>
 
 namespace marionette::editor {
 
@@ -27,18 +26,9 @@ struct ClipAnalysis::Collisions {
     std::shared_ptr<const CollisionModel> model; // null when the robot has no geometry to check
     std::string error;
 
-    static std::string keyOf(const Project& project, const std::string& path)
-    {
-        std::ostringstream key;
-        key << path << '|' << project.collision.srdf;
-        for (const auto& pair : project.collision.pairs)
-            key << '|' << pair.first << '/' << pair.second << '=' << pair.enabled;
-        return key.str();
-    }
-
     std::shared_ptr<const CollisionModel> get(const std::shared_ptr<const Model>& model, const Project& project, const std::string& path)
     {
-        const std::string wanted = keyOf(project, path);
+        const std::string wanted = collisionModelKey(project, path);
         const std::lock_guard<std::mutex> lock(mutex);
         if (wanted != key) {
             key = wanted;

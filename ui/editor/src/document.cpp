@@ -289,7 +289,8 @@ long long Document::snapshotCount()
 DocumentState Document::state() const
 {
     ++snapshots;
-    return DocumentState{m_project.stack, m_project.clips, m_project.anchorLink, m_project.anchorInWorld, m_mirror, m_q, m_shown, m_unkeyed, m_lastSolve};
+    return DocumentState{m_project.stack, m_project.clips, m_project.anchorLink, m_project.anchorInWorld, m_mirror, m_project.collision,
+                         m_q, m_shown, m_unkeyed, m_lastSolve};
 }
 
 void Document::applyState(const DocumentState& state)
@@ -302,6 +303,7 @@ void Document::applyState(const DocumentState& state)
     m_project.stack = state.stack;
     m_project.clips = state.clips;
     m_mirror = state.mirror;
+    m_project.collision = state.collision;
     ++m_revision;
     if (!m_project.findClip(m_currentClip))
         m_currentClip = m_project.clips.empty() ? std::string() : m_project.clips.front().id;
@@ -336,15 +338,16 @@ void Document::applyState(const DocumentState& state)
 
 void Document::restoreSolve(const std::optional<SolveResult>& solve)
 {
-    // the solve of the restored pose, or its residuals, so that no panel shows the undone solve
-    if (solve && solve->q == m_q) {
+    // the residuals at the restored pose, and with avoidance its closest pair: a solve without
+    // iterations; the restored solve itself where it gave this pose, so that no panel shows the
+    // undone one
+    SolverOptions options = solverOptions();
+    options.maxIterations = 0;
+    auto residuals = solveStack(m_shown, m_q, options);
+    if (solve && solve->q == m_q)
         m_lastSolve = solve;
-    } else {
-        SolverOptions options = solverOptions();
-        options.maxIterations = 0;
-        if (auto residuals = m_solver.solve(m_shown, m_q, options))
-            m_lastSolve = std::move(residuals.value());
-    }
+    else if (residuals)
+        m_lastSolve = std::move(residuals.value());
 }
 
 void Document::reevaluateTargets()
@@ -367,7 +370,73 @@ Result<SolveResult> Document::solveFrom(const TaskStack& stack, const Eigen::Vec
 {
     SolverOptions options = solverOptions();
     options.timeBudgetMs = std::min(options.timeBudgetMs, budgetMs);
+    return solveStack(stack, seed, options);
+}
+
+Result<SolveResult> Document::solveStack(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options)
+{
+    if (AvoidingSolver* avoiding = avoidingSolver()) {
+        auto result = avoiding->solve(stack, seed, options);
+        m_closest = avoiding->closest();
+        return result;
+    }
+    m_closest = ClosestPair{};
     return m_solver.solve(stack, seed, options);
+}
+
+SolveFunction Document::solveFunction()
+{
+    return [this](const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options) { return solveStack(stack, seed, options); };
+}
+
+AvoidingSolver* Document::avoidingSolver()
+{
+    if (!m_project.collision.avoid)
+        return nullptr;
+    const std::string path = m_path.toStdString();
+    std::string key = collisionModelKey(m_project, path);
+    key += "|" + std::to_string(m_project.collision.margin) + "|" + std::to_string(m_project.collision.influence);
+    if (key != m_avoidingKey) {
+        // as the bake and `check` build it: the project's pair choices and SRDF, meshes as hulls
+        m_avoidingKey = key;
+        m_avoiding.reset();
+        CollisionBuildOptions options;
+        options.readMesh = render::meshPointsReader();
+        std::vector<Warning> warnings;
+        auto built = projectCollisionModel(m_project, *m_model, path, options, warnings);
+        if (!built) {
+            m_warnings.push_back(built.error());
+            emit message(tr("Self-collision avoidance is off: %1").arg(QString::fromStdString(built.error().message())));
+        } else {
+            m_avoiding = std::make_unique<AvoidingSolver>(m_model, std::make_shared<const CollisionModel>(std::move(built.value())),
+                                                          avoidanceSettingsOf(m_project));
+        }
+    }
+    return m_avoiding.get();
+}
+
+QString Document::closestPairName() const
+{
+    if (m_closest.first < 0)
+        return {};
+    return QString::fromStdString(m_model->links[m_closest.first].name + " / " + m_model->links[m_closest.second].name);
+}
+
+void Document::setCollisionAvoidance(bool avoid, double margin)
+{
+    if (!std::isfinite(margin) || margin < 0.0 || (avoid == m_project.collision.avoid && margin == m_project.collision.margin))
+        return;
+    DocumentState next = state();
+    next.collision.avoid = avoid;
+    next.collision.margin = margin;
+    next.collision.influence = std::max(next.collision.influence, 2.0 * margin);
+    const CollisionSettings before = m_project.collision;
+    m_project.collision = next.collision; // the solve below keeps the new margin
+    next = solvedState(std::move(next));
+    m_project.collision = before;
+    const QString text = !avoid ? tr("Self-collision avoidance off")
+                                : tr("Self-collision avoidance: pairs %1 mm apart").arg(margin * 1000.0, 0, 'g', 3);
+    pushState(text, std::move(next));
 }
 
 void Document::applyRobotSetup(const RobotSetup& setup)
@@ -418,7 +487,7 @@ DocumentState Document::solvedState(DocumentState state)
         return state;
     SolverOptions options = state.stack.options;
     options.timeBudgetMs = std::min(options.timeBudgetMs, frameBudgetMs);
-    auto result = m_solver.solve(state.shown, state.q, options);
+    auto result = solveStack(state.shown, state.q, options);
     if (!result) {
         m_warnings.push_back(result.error());
         return state;

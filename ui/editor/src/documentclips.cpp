@@ -84,7 +84,7 @@ void Document::setCurrentTime(double time)
         // the clip's frame, from the authored project only; an unkeyed change goes with the time
         EvaluateOptions options;
         options.timeBudgetMs = frameBudgetMs;
-        if (auto error = evaluateClip(m_project, *m_model, *clip, m_time, solverFunction(m_solver), m_eval, options)) {
+        if (auto error = evaluateClip(m_project, *m_model, *clip, m_time, solveFunction(), m_eval, options)) {
             m_warnings.push_back(*error);
         } else {
             const bool wasUnkeyed = std::exchange(m_unkeyed, false);
@@ -115,7 +115,7 @@ void Document::finishEvaluation()
     const Clip* clip = currentClip();
     if (!clip || clip->keyframes.empty() || m_eval.finished || m_unkeyed)
         return;
-    if (auto error = evaluateClip(m_project, *m_model, *clip, m_time, solverFunction(m_solver), m_eval)) {
+    if (auto error = evaluateClip(m_project, *m_model, *clip, m_time, solveFunction(), m_eval)) {
         m_warnings.push_back(*error);
         return;
     }

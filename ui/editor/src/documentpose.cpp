@@ -154,7 +154,7 @@ void Document::solvePose(PoseSide& side, const SolverOptions& options)
         return;
     SolverOptions budgeted = options;
     budgeted.timeBudgetMs = std::min(budgeted.timeBudgetMs, frameBudgetMs);
-    auto result = m_solver.solve(side.shown, side.q, budgeted);
+    auto result = solveStack(side.shown, side.q, budgeted);
     if (!result) {
         m_warnings.push_back(result.error());
         return;
@@ -502,7 +502,7 @@ void Document::setJointValue(int dof, double value, bool resolve)
         options.locked.resize(n, false);
         options.locked[dof] = true;
         options.timeBudgetMs = std::min(options.timeBudgetMs, frameBudgetMs);
-        auto result = m_solver.solve(after.shown, after.q, options);
+        auto result = solveStack(after.shown, after.q, options);
         if (result) {
             after.q = result->q;
             after.lastSolve = std::move(result.value());
@@ -569,7 +569,7 @@ void Document::discardUnkeyedChange()
         after.shown = m_project.stack.stack;
         applyKeyframes(*clip, m_time, m_project.stack.stack, after.shown);
         ClipEvaluation evaluation;
-        if (!evaluateClip(m_project, *m_model, *clip, m_time, solverFunction(m_solver), evaluation)) {
+        if (!evaluateClip(m_project, *m_model, *clip, m_time, solveFunction(), evaluation)) {
             after.q = evaluation.q;
             after.lastSolve = evaluation.solve;
         }

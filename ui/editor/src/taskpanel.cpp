@@ -34,6 +34,7 @@ namespace {
 constexpr int TaskIdRole = Qt::UserRole + 1;
 constexpr int LevelRole = Qt::UserRole + 2;
 constexpr int LoopLevel = -1000000; // the group of loop closures, above every level
+constexpr int AvoidanceLevel = -2000000; // the self-collision row, above everything
 
 int displayLevel(const Task& task) { return task.kind == TaskKind::LoopClosure ? LoopLevel : task.level; }
 
@@ -73,9 +74,23 @@ TaskTree::TaskTree(QWidget* parent) : QTreeWidget(parent)
     connect(this, &QTreeWidget::itemChanged, this, [this](QTreeWidgetItem* item, int column) {
         if (m_rebuilding || !m_document || column != 0)
             return;
+        if (!item->parent() && levelOf(item) == AvoidanceLevel) {
+            m_document->setCollisionAvoidance(item->checkState(0) == Qt::Checked, m_document->collisionMargin());
+            return;
+        }
         const std::string id = taskId(item);
         if (!id.empty())
             m_document->setTaskEnabled(id, item->checkState(0) == Qt::Checked);
+    });
+    // a double click on the self-collision row asks for its margin
+    connect(this, &QTreeWidget::itemDoubleClicked, this, [this](QTreeWidgetItem* item) {
+        if (!m_document || item->parent() || levelOf(item) != AvoidanceLevel)
+            return;
+        bool ok = false;
+        const double millimetres = QInputDialog::getDouble(this, tr("Self-collision margin"), tr("Keep link pairs apart by at least (mm):"),
+                                                           m_document->collisionMargin() * 1000.0, 0.0, 200.0, 1, &ok);
+        if (ok)
+            m_document->setCollisionAvoidance(m_document->avoidsCollisions(), millimetres / 1000.0);
     });
     connect(this, &QTreeWidget::currentItemChanged, this, [this](QTreeWidgetItem* item) {
         if (!m_rebuilding && m_document && item)
@@ -155,6 +170,10 @@ void TaskTree::rebuild()
     if (document.lastSolve())
         for (const LevelReport& report : document.lastSolve()->levels)
             reports[report.level] = &report;
+    // self-collision avoidance: an inequality above every task, on or off, with its margin
+    auto* avoidance = new QTreeWidgetItem(this);
+    avoidance->setData(0, LevelRole, AvoidanceLevel);
+    avoidance->setFlags(Qt::ItemIsEnabled | Qt::ItemIsUserCheckable);
     for (const int level : levels) {
         auto* group = new QTreeWidgetItem(this);
         group->setData(0, LevelRole, level);
@@ -206,6 +225,10 @@ void TaskTree::updateRows()
     for (int i = 0; i < topLevelItemCount(); ++i) {
         QTreeWidgetItem* group = topLevelItem(i);
         const int level = levelOf(group);
+        if (level == AvoidanceLevel) {
+            updateAvoidanceRow(group);
+            continue;
+        }
         QString text = level == LoopLevel ? tr("Loop closures") : tr("Level %1").arg(level);
         const bool empty = group->childCount() == 0;
         if (empty)
@@ -259,6 +282,28 @@ void TaskTree::updateRows()
     m_rebuilding = false;
 }
 
+void TaskTree::updateAvoidanceRow(QTreeWidgetItem* row)
+{
+    const Document& document = *m_document;
+    const bool on = document.avoidsCollisions();
+    const QString margin = tr("%1 mm").arg(document.collisionMargin() * 1000.0, 0, 'g', 3);
+    row->setCheckState(0, on ? Qt::Checked : Qt::Unchecked);
+    row->setText(0, tr("Self-collision: pairs ≥ %1 apart").arg(margin));
+    row->setText(1, tr("avoidance"));
+    row->setToolTip(0, on ? tr("Every solve keeps the robot's checked link pairs at least %1 apart, above every task. "
+                               "Double-click to change the margin.").arg(margin)
+                          : tr("Off: the solver lets links pass through each other (check and the timeline still report it). "
+                               "Tick to keep the pairs %1 apart; double-click to change the margin.").arg(margin));
+    const ClosestPair& pair = document.closestPair();
+    QString closest;
+    if (on && pair.first >= 0 && std::isfinite(pair.distance))
+        closest = tr("%1 %2 mm").arg(document.closestPairName()).arg(pair.distance * 1000.0, 0, 'f', 1);
+    row->setText(3, closest);
+    const bool holding = on && pair.constraints > 0;
+    row->setForeground(3, holding ? QColor(230, 140, 40) : palette().color(QPalette::Text));
+    row->setToolTip(3, holding ? tr("The closest pair is held at the margin: the tasks below give way there.") : QString());
+}
+
 void TaskTree::dragMoveEvent(QDragMoveEvent* event)
 {
     QTreeWidget::dragMoveEvent(event);
@@ -302,7 +347,7 @@ void TaskTree::dropEvent(QDropEvent* event)
             }
         }
     }
-    if (level == LoopLevel) {
+    if (level == LoopLevel || level == AvoidanceLevel) {
         event->ignore();
         return;
     }

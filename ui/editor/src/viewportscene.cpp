@@ -77,6 +77,20 @@ render::Scene buildViewportScene(const SceneParts& parts, const PoseTool& tool)
         scene.overlays.supportPolygon = supportPolygon(document);
         scene.overlays.centerOfMass.insideSupport = scene.overlays.supportPolygon.size() < 3 || insideSupport(scene.overlays.supportPolygon, com);
     }
+    if (document.avoidsCollisions()) {
+        // the closest pair while avoidance holds it, or it comes within the influence distance:
+        // a line between its witness points, red once it is at the margin
+        const ClosestPair& pair = document.closestPair();
+        if (pair.first >= 0 && (pair.constraints > 0 || pair.distance < document.project().collision.influence)) {
+            const Eigen::Isometry3d& root = kinematics.linkInWorld[0];
+            const Eigen::Vector3d a = root * pair.pointOnFirst, b = root * pair.pointOnSecond;
+            const bool atMargin = pair.distance <= document.collisionMargin() + 1e-3;
+            const Eigen::Vector4f color = atMargin ? Eigen::Vector4f(0.95f, 0.2f, 0.2f, 1.0f) : Eigen::Vector4f(1.0f, 0.6f, 0.15f, 1.0f);
+            scene.overlays.lines.push_back({a, b, color});
+            for (const Eigen::Vector3d& point : {a, b})
+                scene.overlays.points.push_back({point, 3.5 * std::abs(tool.metresPerPixel(point)), color});
+        }
+    }
     tool.drawGizmo(scene);
     return scene;
 }

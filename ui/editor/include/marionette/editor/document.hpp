@@ -17,6 +17,7 @@
 // Frames: the anchor link is fixed in the world at anchorInWorld; tasks created here are seen
 // from the anchor link, so their targets (in the base link frame) are fixed in the world.
 
+#include <marionette/avoidance.hpp>
 #include <marionette/evaluate.hpp>
 #include <marionette/kinematics.hpp>
 #include <marionette/posing.hpp>
@@ -49,6 +50,7 @@ struct DocumentState {
     std::string anchorLink;  // authored
     Eigen::Isometry3d anchorInWorld = Eigen::Isometry3d::Identity();
     MirrorMap mirror;        // authored: joint ↔ joint for mirroring poses
+    CollisionSettings collision; // authored: self-collision avoidance and the checked pairs
     Eigen::VectorXd q;       // evaluated: the configuration shown (rad or m per degree of freedom)
     TaskStack shown;         // evaluated: the tasks with the targets in force now
     bool unkeyed = false;    // q and shown hold an edit that is on no key
@@ -165,6 +167,17 @@ public:
     // The tasks whose shown target differs from what the clip's keys give now (the unkeyed ones).
     std::vector<std::string> unkeyedTasks() const;
 
+    // Self-collision avoidance (the project's collision settings): when on, every solve of the
+    // document (drags, edits, scrubbing, as the bake and `check`) keeps each checked link pair at
+    // least the margin (m) apart, above every task.
+    bool avoidsCollisions() const { return m_project.collision.avoid; }
+    double collisionMargin() const { return m_project.collision.margin; }
+    void setCollisionAvoidance(bool avoid, double margin); // one undo entry; the pose is solved again
+    // The closest checked pair of the last solve with avoidance (distance infinite without, or
+    // when no pair came within the influence distance), and its links' names.
+    const ClosestPair& closestPair() const { return m_closest; }
+    QString closestPairName() const;
+
     // The mirror map (authored, saved with the project's editor state, undoable).
     const MirrorMap& mirrorMap() const { return m_mirror; }
     void setMirrorMap(const MirrorMap& map);
@@ -260,6 +273,10 @@ public:
     // factor becomes `speed`.
     void setClipSpeed(const std::string& id, double speed, const QString& text);
 
+    // The solve every edit and evaluation of the document makes: with self-collision avoidance
+    // when the project asks for it.
+    Result<SolveResult> solveStack(const TaskStack& stack, const Eigen::VectorXd& seed, const SolverOptions& options);
+    SolveFunction solveFunction();
     // Solves `stack` with the document's solver options from `seed`, with the editor's frame budget.
     Result<SolveResult> solveFrom(const TaskStack& stack, const Eigen::VectorXd& seed, double budgetMs = 30.0);
 
@@ -332,6 +349,12 @@ private:
     Anchor m_anchor;
     KinematicsData m_kinematics;
     Solver m_solver;
+    // avoidance: the solver around m_solver's, built when the project first asks for it and again
+    // when its collision settings change (m_avoidingKey)
+    std::unique_ptr<AvoidingSolver> m_avoiding;
+    std::string m_avoidingKey;
+    ClosestPair m_closest;
+    AvoidingSolver* avoidingSolver();
     std::optional<SolveResult> m_lastSolve;
     std::vector<Warning> m_warnings;
     RobotChanges m_robotChanges;

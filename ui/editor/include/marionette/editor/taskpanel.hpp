@@ -33,6 +33,7 @@ protected:
     void dragMoveEvent(QDragMoveEvent* event) override;
 
 private:
+    void updateAvoidanceRow(QTreeWidgetItem* row);
     Document* m_document = nullptr;
     bool m_rebuilding = false;
 };
