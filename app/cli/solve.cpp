@@ -71,8 +71,8 @@ int runSolve(const Arguments& args)
     parser.addOption("--from", "start configuration, {\"joint name\": value, ...}", "POSE.json");
     parser.addOption("--package-path", "a package root for package:// URIs (repeatable)", "DIR");
     parser.addFlag("--collisions", "also report the closest pair of links (self-collision model from the URDF's geometry)");
-    parser.addFlag("--avoid", "keep every checked pair of links at least the margin apart, above the stack (implies --collisions)");
-    parser.addOption("--margin", "the avoidance margin, m (default 0.01)", "M");
+    parser.addFlag("--avoid", "keep every checked pair of links at least the margin apart, above the stack (implies --collisions; a stack with \"self_collision\": {\"avoid\": true} asks for it too)");
+    parser.addOption("--margin", "the avoidance margin, m (default: the stack's self_collision.margin_m, else 0.01)", "M");
     parser.addOption("--timeout-ms", "time budget of the solve, ms (overrides the stack's time_budget_ms)", "MS");
     parser.addOption("--max-iterations", "iteration budget (overrides the stack's max_iterations)", "N");
     parser.addFlag("--json", "print one JSON object instead of text");
@@ -97,7 +97,6 @@ int runSolve(const Arguments& args)
         std::cerr << "marionette-cli solve: " << (margin ? "option '--margin' must lie between 0 and 0.05 m" : parser.error()) << "\n";
         return 2;
     }
-    const bool collisions = parser.has("--collisions") || parser.has("--avoid");
     UrdfOptions urdfOptions;
     urdfOptions.packagePaths = parser.values("--package-path");
     const auto loaded = loadUrdfFile(parser.positionals()[0], urdfOptions);
@@ -111,6 +110,18 @@ int runSolve(const Arguments& args)
     if (!document) {
         std::cerr << "marionette-cli solve: " << document.error().message() << "\n";
         return 2;
+    }
+    // the stack's own self_collision member, which --avoid and --margin override
+    const bool avoid = parser.has("--avoid") || (document->selfCollision && document->selfCollision->avoid);
+    const bool collisions = parser.has("--collisions") || avoid;
+    AvoidanceSettings avoidance;
+    if (document->selfCollision) {
+        avoidance.margin = document->selfCollision->margin;
+        avoidance.influence = document->selfCollision->influence;
+    }
+    if (parser.value("--margin")) {
+        avoidance.margin = *margin;
+        avoidance.influence = std::max(avoidance.influence, 2 * *margin);
     }
     SolverOptions options = document->options;
     if (parser.value("--timeout-ms"))
@@ -146,12 +157,9 @@ int runSolve(const Arguments& args)
             std::cerr << "warning: " << warning.message() << "\n";
         collision = std::make_shared<const CollisionModel>(std::move(built.value()));
     }
-    AvoidanceSettings avoidance;
-    avoidance.margin = *margin;
-    avoidance.influence = std::max(avoidance.influence, 2 * *margin);
     std::optional<AvoidingSolver> avoiding;
     Solver solver(model);
-    if (parser.has("--avoid"))
+    if (avoid)
         avoiding.emplace(model, collision, avoidance);
     const auto solved = avoiding ? avoiding->solve(document->stack, seed, options) : solver.solve(document->stack, seed, options);
     if (!solved) {
@@ -204,8 +212,8 @@ int runSolve(const Arguments& args)
             json["self_collision"] = {{"closest_pair", closestName},
                                       {"distance_m", closest.first >= 0 ? nlohmann::json(closest.distance) : nlohmann::json()},
                                       {"checked_pairs", collision->enabledPairCount()},
-                                      {"avoidance", parser.has("--avoid")},
-                                      {"margin_m", *margin}};
+                                      {"avoidance", avoid},
+                                      {"margin_m", avoidance.margin}};
         json["units"] = {{"length", "m"}, {"angle", "rad"}};
         std::cout << json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
         return exitCode;
@@ -234,7 +242,7 @@ int runSolve(const Arguments& args)
         std::cout << "  level " << level.level << ": " << level.rows << " rows, rank " << level.rank << ", rank defect " << format(level.rankDefect, 3)
                   << "\n";
     if (collision) {
-        std::cout << "\nself-collision (" << collision->enabledPairCount() << " checked pairs" << (avoiding ? ", avoided with a margin of " + format(*margin, 3) + " m" : std::string()) << "):\n";
+        std::cout << "\nself-collision (" << collision->enabledPairCount() << " checked pairs" << (avoiding ? ", avoided with a margin of " + format(avoidance.margin, 3) + " m" : std::string()) << "):\n";
         if (closest.first >= 0)
             std::cout << "  closest pair " << closestName << ": " << format(closest.distance, 4) << " m" << (closest.distance <= 0 ? "  IN CONTACT" : "") << "\n";
         else

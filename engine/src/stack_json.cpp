@@ -202,6 +202,7 @@ public:
 
     std::optional<Error> task(const json& value, const std::string& path, Task& out) const;
     std::optional<Error> options(const json& value, const std::string& path, SolverOptions& out) const;
+    std::optional<Error> selfCollision(const json& value, const std::string& path, SelfCollisionOptions& out) const;
 
 private:
     const Model& m_model;
@@ -390,6 +391,28 @@ std::optional<Error> Reader::task(const json& value, const std::string& path, Ta
         if (auto e = boolean(value, "close_orientation", path, out.closeOrientation))
             return e;
         break;
+    }
+    return std::nullopt;
+}
+
+std::optional<Error> Reader::selfCollision(const json& value, const std::string& path, SelfCollisionOptions& out) const
+{
+    if (!value.is_object())
+        return error(path, "expected {\"avoid\": true, \"margin_m\": m, \"influence_m\": m}");
+    if (auto e = boolean(value, "avoid", path, out.avoid))
+        return e;
+    if (value.contains("margin_m")) {
+        if (auto e = number(value["margin_m"], path + ".margin_m", out.margin))
+            return e;
+        if (!(out.margin > 0.0) || out.margin >= 0.05)
+            return error(path + ".margin_m", "must lie between 0 and 0.05 m");
+    }
+    out.influence = std::max(out.influence, 2.0 * out.margin);
+    if (value.contains("influence_m")) {
+        if (auto e = number(value["influence_m"], path + ".influence_m", out.influence))
+            return e;
+        if (!(out.influence > out.margin) || out.influence > 1.0)
+            return error(path + ".influence_m", "must lie between the margin and 1 m");
     }
     return std::nullopt;
 }
@@ -589,7 +612,12 @@ nlohmann::json stackToJson(const Model& model, const StackDocument& document)
         if (!limits.empty())
             solver["limits"] = limits;
     }
-    return json{{"tasks", tasks}, {"solver", solver}};
+    json out{{"tasks", tasks}, {"solver", solver}};
+    if (document.selfCollision)
+        out["self_collision"] = {{"avoid", document.selfCollision->avoid},
+                                 {"margin_m", document.selfCollision->margin},
+                                 {"influence_m", document.selfCollision->influence}};
+    return out;
 }
 
 Result<StackDocument> stackFromJson(const Model& model, const nlohmann::json& json, const std::string& file, const std::string& jsonPath)
@@ -617,6 +645,12 @@ Result<StackDocument> stackFromJson(const Model& model, const nlohmann::json& js
     if (json.contains("solver"))
         if (auto error = reader.options(json["solver"], "solver", document.options))
             return *error;
+    if (json.contains("self_collision")) {
+        SelfCollisionOptions settings;
+        if (auto error = reader.selfCollision(json["self_collision"], "self_collision", settings))
+            return *error;
+        document.selfCollision = settings;
+    }
     return document;
 }
 

@@ -20,6 +20,7 @@ private slots:
     void armThroughTheTorsoIsReported();
     void avoidanceKeepsTheMargin();
     void solveNamesTheClosestPair();
+    void stackFileAsksForAvoidance();
 };
 
 namespace {
@@ -116,6 +117,39 @@ void TestCliCollision::solveNamesTheClosestPair()
     QVERIFY2(QString::fromUtf8(text.out).contains("closest pair "), text.out.constData());
     const Run bad = cli({"solve", test::robotsDir() + "/kid/kid.urdf", stack, "--avoid", "--margin", "-1"});
     QCOMPARE(bad.exitCode, 2);
+}
+
+void TestCliCollision::stackFileAsksForAvoidance()
+{
+    // "self_collision" in the stack file: solve avoids with its margin, exactly as with the flags
+    QTemporaryDir dir;
+    QFile golden(QString::fromStdString(test::testDataPath("stacks/kid_crouch.json")));
+    QVERIFY(golden.open(QIODevice::ReadOnly));
+    QJsonObject stack = QJsonDocument::fromJson(golden.readAll()).object();
+    stack["self_collision"] = QJsonObject{{"avoid", true}, {"margin_m", 0.02}};
+    const QString path = dir.filePath("avoiding.json");
+    QFile out(path);
+    QVERIFY(out.open(QIODevice::WriteOnly));
+    out.write(QJsonDocument(stack).toJson());
+    out.close();
+    const QString robot = test::robotsDir() + "/kid/kid.urdf";
+    const Run asked = cli({"solve", robot, path, "--json"});
+    QVERIFY2(asked.exitCode == 0 || asked.exitCode == 1, asked.err.constData());
+    const QJsonObject report = parse(asked.out)["self_collision"].toObject();
+    QVERIFY(report["avoidance"].toBool());
+    QCOMPARE(report["margin_m"].toDouble(), 0.02);
+    const Run flags = cli({"solve", robot, QString::fromStdString(test::testDataPath("stacks/kid_crouch.json")), "--avoid", "--margin", "0.02", "--json"});
+    QCOMPARE(parse(flags.out)["configuration"].toObject(), parse(asked.out)["configuration"].toObject());
+    const Run plain = cli({"solve", robot, QString::fromStdString(test::testDataPath("stacks/kid_crouch.json")), "--json"});
+    QVERIFY(parse(plain.out)["configuration"].toObject() != parse(asked.out)["configuration"].toObject()); // avoidance changed the pose
+    // a margin out of range names the file and the member
+    stack["self_collision"] = QJsonObject{{"avoid", true}, {"margin_m", 0.2}};
+    QVERIFY(out.open(QIODevice::WriteOnly | QIODevice::Truncate));
+    out.write(QJsonDocument(stack).toJson());
+    out.close();
+    const Run bad = cli({"solve", robot, path});
+    QCOMPARE(bad.exitCode, 2);
+    QVERIFY2(bad.err.contains("avoiding.json") && bad.err.contains("self_collision.margin_m: must lie between 0 and 0.05 m"), bad.err.constData());
 }
 
 QTEST_GUILESS_MAIN(TestCliCollision)

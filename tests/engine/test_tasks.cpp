@@ -280,6 +280,16 @@ void TestTasks::stackJsonRoundTrip()
     QCOMPARE(region.region.size(), std::size_t(4));
     QVERIFY((region.region[2] - Eigen::Vector2d(0.05, 0.02)).norm() < 1e-12);
     QCOMPARE(QString::fromStdString(stackToJson(*model, *withRegion).dump(2)), QString::fromStdString(golden.dump(2)));
+
+    // self-collision avoidance as the stack asks for it (m) reads and writes back too
+    QVERIFY(!document->selfCollision);
+    golden["self_collision"] = {{"avoid", true}, {"margin_m", 0.02}, {"influence_m", 0.06}};
+    const auto avoiding = stackFromJson(*model, golden, path, "stack");
+    QVERIFY2(avoiding.ok(), avoiding.ok() ? "" : avoiding.error().message().c_str());
+    QVERIFY(avoiding->selfCollision && avoiding->selfCollision->avoid);
+    QCOMPARE(avoiding->selfCollision->margin, 0.02);
+    QCOMPARE(avoiding->selfCollision->influence, 0.06);
+    QCOMPARE(QString::fromStdString(stackToJson(*model, *avoiding).dump(2)), QString::fromStdString(golden.dump(2)));
 }
 
 void TestTasks::stackJsonErrors_data()
@@ -319,6 +329,10 @@ void TestTasks::stackJsonErrors_data()
     QTest::newRow("region corner")
         << R"({"tasks": [{"id": "a", "kind": "center_of_mass", "axes": {"select": "line", "along": "z"}, "region_m": [[-1,-1],[1,"a"],[1,1]], "target": {"position": [0,0,0]}}]})"
         << "stack.tasks[0].region_m[1][1]" << "expected a number";
+    QTest::newRow("self-collision margin") << R"({"tasks": [], "self_collision": {"avoid": true, "margin_m": 0.2}})"
+                                           << "stack.self_collision.margin_m" << "must lie between 0 and 0.05 m";
+    QTest::newRow("self-collision avoid") << R"({"tasks": [], "self_collision": {"avoid": "yes"}})"
+                                          << "stack.self_collision.avoid" << "expected true or false";
 }
 
 void TestTasks::stackJsonErrors()

@@ -9,13 +9,25 @@
 #include "marionette/tasks.hpp"
 
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 
 namespace marionette {
 
+// Self-collision avoidance as a stack file asks for it: an inequality above every task that keeps
+// each checked link pair at least `margin` apart, acting on pairs closer than `influence`.
+struct SelfCollisionOptions {
+    bool avoid = true;
+    double margin = 0.01;    // m, in (0, 0.05)
+    double influence = 0.05; // m, > margin
+};
+
 struct StackDocument {
     TaskStack stack;
     SolverOptions options; // locked joints, joint weights, soft limits, tolerance, budgets
+    // the stack file's "self_collision" member; none when it has none (in a project, the
+    // project's "collision" member holds these settings instead)
+    std::optional<SelfCollisionOptions> selfCollision;
 };
 
 // The JSON document in a file; the error names the file and, for bad JSON, the byte.
