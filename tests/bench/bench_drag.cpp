@@ -76,11 +76,19 @@ struct Grabbed {
     }
 };
 
-void dragUpdate(benchmark::State& state, bool redraw)
+void dragUpdate(benchmark::State& state, bool redraw, bool avoid = false)
 {
     Grabbed grabbed;
     if (!grabbed.open(state))
         return;
+    if (avoid) {
+        // self-collision avoidance on (1 cm): the collision model is built by the first solve
+        grabbed.document->cancelDrag();
+        grabbed.document->setCollisionAvoidance(true, 0.01);
+        grabbed.task = grabbed.document->beginDrag(grabbed.document->model().findLink("r_hand"), Eigen::Vector3d::Zero());
+        grabbed.start = grabbed.document->stack().find(grabbed.task)->targetPosition;
+        grabbed.move();
+    }
     Viewport viewport;
     viewport.resize(960, 540);
     viewport.setDocument(grabbed.document.get());
@@ -391,6 +399,7 @@ void dragStepInTheWindow(benchmark::State& state, QSize size)
 
 void solveAndSoftwareRedraw960x540(benchmark::State& state) { dragUpdate(state, true); }
 void solveOnly(benchmark::State& state) { dragUpdate(state, false); }
+void solveOnlyAvoiding(benchmark::State& state) { dragUpdate(state, false, true); }
 void solveAndHardwareRedraw960x540(benchmark::State& state) { hardwareDragUpdate(state, true); }
 void hardwareRedrawOnly960x540(benchmark::State& state) { hardwareDragUpdate(state, false); }
 
@@ -398,6 +407,7 @@ void hardwareRedrawOnly960x540(benchmark::State& state) { hardwareDragUpdate(sta
 
 BENCHMARK(solveAndSoftwareRedraw960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(solveOnly)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(solveOnlyAvoiding)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(committedDrag)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(solveAndHardwareRedraw960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(hardwareRedrawOnly960x540)->Unit(benchmark::kMillisecond)->MinTime(2.0);
