@@ -5,6 +5,7 @@
 #include "marionette/project.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -78,8 +79,23 @@ Result<SolveResult> AvoidingSolver::solve(const TaskStack& stack, const Eigen::V
     // constraints' planes into contacts the next round has to catch, and the rounds run out
     SolverOptions gaussNewton = options;
     gaussNewton.newtonSteps = false;
+    // the rounds share the caller's time budget (the editor's frame): each gets what is left,
+    // and none starts once it is spent
+    const auto start = std::chrono::steady_clock::now();
+    bool shifted = false; // the last solve was of the shifted stack, with constraints at level 1
+    const auto spentMs = [&] { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(); };
     for (int round = 0; round < m_settings.maxRounds; ++round) {
+        if (round > 0 && std::isfinite(options.timeBudgetMs)) {
+            gaussNewton.timeBudgetMs = options.timeBudgetMs - spentMs();
+            if (gaussNewton.timeBudgetMs <= 0.0) {
+                // constraints joined that no solve has met yet: the pose is unfinished
+                solved->status = SolveStatus::BudgetExhausted;
+                solved->note = "the time budget ran out before the self-collision constraints were solved";
+                break;
+            }
+        }
         solved = m_solver.solve(round == 0 ? stack : m_stack, seed, gaussNewton);
+        shifted = round > 0;
         ++m_closest.rounds;
         if (!solved)
             return solved;
@@ -140,7 +156,7 @@ Result<SolveResult> AvoidingSolver::solve(const TaskStack& stack, const Eigen::V
     if (solved) {
         auto& reports = solved->tasks;
         reports.erase(std::remove_if(reports.begin(), reports.end(), [](const TaskReport& r) { return r.id.rfind("self_collision:", 0) == 0; }), reports.end());
-        if (m_closest.constraints > 0) {
+        if (shifted) {
             for (TaskReport& report : reports)
                 if (report.level > 1)
                     --report.level;
