@@ -566,7 +566,7 @@ void TestDocument::avoidanceRowTogglesAndShowsTheClosestPair()
     QVERIFY(row->text(3).isEmpty());
     const int entries = document.undoStack()->count();
     row->setCheckState(0, Qt::Checked);
-    QVERIFY(document.avoidsCollisions());
+    QTRY_VERIFY(document.avoidsCollisions()); // the edit runs once the item's signal is done
     QCOMPARE(document.undoStack()->count(), entries + 1);
     row = tree.topLevelItem(0);
     QCOMPARE(row->checkState(0), Qt::Checked);

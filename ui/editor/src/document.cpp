@@ -317,14 +317,8 @@ void Document::applyState(const DocumentState& state)
     m_project.anchorInWorld = state.anchorInWorld;
     m_anchor.link = std::max(0, m_model->findLink(state.anchorLink));
     m_anchor.linkInWorld = state.anchorInWorld;
-    m_q = state.q;
-    m_shown = state.shown;
     m_eval.stack = {}; // the tasks may have changed
-    const bool unkeyedBefore = std::exchange(m_unkeyed, state.unkeyed);
-    if (!m_unkeyed)
-        reevaluateTargets(); // the clip's targets at the current time, from the restored keys
-    updateKinematics();
-    restoreSolve(state.lastSolve);
+    const bool unkeyedBefore = restoreEvaluation(state.q, state.shown, state.unkeyed, state.lastSolve);
     if (limits)
         emit limitsChanged();
     if (stackChanged)
@@ -334,6 +328,18 @@ void Document::applyState(const DocumentState& state)
     if (unkeyedBefore != m_unkeyed)
         emit unkeyedChanged();
     emit solved();
+}
+
+bool Document::restoreEvaluation(const Eigen::VectorXd& q, const TaskStack& shown, bool unkeyed, const std::optional<SolveResult>& solve)
+{
+    m_q = q;
+    m_shown = shown;
+    const bool unkeyedBefore = std::exchange(m_unkeyed, unkeyed);
+    if (!m_unkeyed)
+        reevaluateTargets(); // the clip's targets at the current time, from the restored keys
+    updateKinematics();
+    restoreSolve(solve);
+    return unkeyedBefore;
 }
 
 void Document::restoreSolve(const std::optional<SolveResult>& solve)

@@ -244,13 +244,7 @@ void Document::applyPoseSide(const PoseSide& side)
         ++m_revision;
     if (structure)
         m_eval.stack = {};
-    m_q = side.q;
-    m_shown = side.shown;
-    const bool unkeyedBefore = std::exchange(m_unkeyed, side.unkeyed);
-    if (!m_unkeyed)
-        reevaluateTargets(); // the clip's targets at the current time, from the restored keys
-    updateKinematics();
-    restoreSolve(side.lastSolve);
+    const bool unkeyedBefore = restoreEvaluation(side.q, side.shown, side.unkeyed, side.lastSolve);
     if (limits)
         emit limitsChanged();
     if (structure)
@@ -320,12 +314,9 @@ std::string Document::beginDrag(int link, const Eigen::Vector3d& pointInLink)
     return m_drag->task;
 }
 
-void Document::dragTo(const Eigen::Vector3d& targetInBase)
+void Document::solveDragged()
 {
-    Task* task = m_drag ? m_shown.find(m_drag->task) : nullptr;
-    if (!task || !targetInBase.allFinite())
-        return;
-    task->targetPosition = targetInBase;
+    // one solve within the frame budget from the pose shown: no undo entry, no copy
     m_drag->moved = true;
     auto result = solveFrom(m_shown, m_q, frameBudgetMs);
     if (result) {
@@ -336,6 +327,15 @@ void Document::dragTo(const Eigen::Vector3d& targetInBase)
     emit taskChanged(m_drag->task);
     emit configurationChanged();
     emit solved();
+}
+
+void Document::dragTo(const Eigen::Vector3d& targetInBase)
+{
+    Task* task = m_drag ? m_shown.find(m_drag->task) : nullptr;
+    if (!task || !targetInBase.allFinite())
+        return;
+    task->targetPosition = targetInBase;
+    solveDragged();
 }
 
 void Document::dragOrientation(const Eigen::Quaterniond& orientationInBase)
@@ -354,16 +354,7 @@ void Document::dragOrientation(const Eigen::Quaterniond& orientationInBase)
         emit stackChanged();
     }
     task->targetOrientation = orientationInBase.normalized();
-    m_drag->moved = true;
-    auto result = solveFrom(m_shown, m_q, frameBudgetMs);
-    if (result) {
-        m_q = result->q;
-        m_lastSolve = std::move(result.value());
-    }
-    updateKinematics();
-    emit taskChanged(m_drag->task);
-    emit configurationChanged();
-    emit solved();
+    solveDragged();
 }
 
 void Document::commitDrag()

@@ -74,13 +74,21 @@ TaskTree::TaskTree(QWidget* parent) : QTreeWidget(parent)
     connect(this, &QTreeWidget::itemChanged, this, [this](QTreeWidgetItem* item, int column) {
         if (m_rebuilding || !m_document || column != 0)
             return;
+        // the edit rebuilds the tree: it runs after the item's signal is done with the item
+        const bool checked = item->checkState(0) == Qt::Checked;
         if (!item->parent() && levelOf(item) == AvoidanceLevel) {
-            m_document->setCollisionAvoidance(item->checkState(0) == Qt::Checked, m_document->collisionMargin());
+            QMetaObject::invokeMethod(this, [this, checked] {
+                if (m_document)
+                    m_document->setCollisionAvoidance(checked, m_document->collisionMargin());
+            }, Qt::QueuedConnection);
             return;
         }
         const std::string id = taskId(item);
         if (!id.empty())
-            m_document->setTaskEnabled(id, item->checkState(0) == Qt::Checked);
+            QMetaObject::invokeMethod(this, [this, id, checked] {
+                if (m_document)
+                    m_document->setTaskEnabled(id, checked);
+            }, Qt::QueuedConnection);
     });
     // a double click on the self-collision row asks for its margin
     connect(this, &QTreeWidget::itemDoubleClicked, this, [this](QTreeWidgetItem* item) {

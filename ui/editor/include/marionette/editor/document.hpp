@@ -332,6 +332,9 @@ private:
     void pushState(const QString& text, DocumentState after);
     // m_lastSolve for the restored m_q: `solve` when it gave m_q, else the residuals at m_q
     void restoreSolve(const std::optional<SolveResult>& solve);
+    // Restores the evaluation an undo command kept; returns whether an unkeyed change was shown.
+    bool restoreEvaluation(const Eigen::VectorXd& q, const TaskStack& shown, bool unkeyed, const std::optional<SolveResult>& solve);
+    void solveDragged(); // a drag update's solve of the moved target
     std::string freshTaskId(const std::string& stem) const;
     Clip* currentClip(DocumentState& state) const;
     // One undo entry changing the keys `ids` of the current clip; `edit` says whether it changed one.
