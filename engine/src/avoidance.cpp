@@ -160,6 +160,12 @@ Result<SolveResult> AvoidingSolver::solve(const TaskStack& stack, const Eigen::V
             for (TaskReport& report : reports)
                 if (report.level > 1)
                     --report.level;
+            // and the levels are the user's: the constraints' level 1 leaves the report
+            auto& levels = solved->levels;
+            levels.erase(std::remove_if(levels.begin(), levels.end(), [](const LevelReport& l) { return l.level == 1; }), levels.end());
+            for (LevelReport& level : levels)
+                if (level.level > 1)
+                    --level.level;
         }
     }
     return solved;
