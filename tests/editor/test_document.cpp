@@ -409,8 +409,8 @@ void TestDocument::hotEditsCopyNoProject()
     for (int i = 1; i <= 10; ++i)
         document.dragTo(start + Eigen::Vector3d(0.0, 0.003 * i, 0.002 * i));
     document.commitDrag();
-    const std::string moved = document.stack().find(task) ? task : document.stack().tasks.back().id;
-    document.moveTarget(moved, document.stack().find(moved)->targetPosition + Eigen::Vector3d(0.0, 0.0, 0.01));
+    QVERIFY(document.stack().find(task)); // the hand's own task: it outlives the drag
+    document.moveTarget(task, document.stack().find(task)->targetPosition + Eigen::Vector3d(0.0, 0.0, 0.01));
     const int elbow = document.model().findDof("r_elbow");
     QVERIFY(elbow >= 0);
     document.beginGesture(); // a slider's drag

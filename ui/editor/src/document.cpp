@@ -344,13 +344,18 @@ bool Document::restoreEvaluation(const Eigen::VectorXd& q, const TaskStack& show
 
 void Document::restoreSolve(const std::optional<SolveResult>& solve)
 {
-    // the residuals at the restored pose, and with avoidance its closest pair: a solve without
-    // iterations; the restored solve itself where it gave this pose, so that no panel shows the
-    // undone one
+    // the restored solve where it gave this pose, so that no panel shows the undone one; else
+    // the residuals at the pose, from a solve without iterations. With avoidance, that solve
+    // also gives the pose's closest pair
+    const bool same = solve && solve->q == m_q;
+    if (same && !avoidsCollisions()) {
+        m_lastSolve = solve;
+        return;
+    }
     SolverOptions options = solverOptions();
     options.maxIterations = 0;
     auto residuals = solveStack(m_shown, m_q, options);
-    if (solve && solve->q == m_q)
+    if (same)
         m_lastSolve = solve;
     else if (residuals)
         m_lastSolve = std::move(residuals.value());

@@ -52,6 +52,27 @@ bool jointMovesLink(const Model& model, int joint, int link)
     return false;
 }
 
+// The target of a task on a link (position, orientation, pose, axis alignment) set to where the
+// kinematics in `data` put the link (base link frame); other tasks are left as they are.
+void followLink(const Model& model, const KinematicsData& data, Task& task)
+{
+    switch (task.kind) {
+    case TaskKind::Position:
+    case TaskKind::Orientation:
+    case TaskKind::Pose: {
+        const Eigen::Isometry3d placement = relativeTransform(model, data, task.base, task.link);
+        task.targetPosition = placement * task.pointInLink;
+        task.targetOrientation = Eigen::Quaterniond(placement.linear());
+        break;
+    }
+    case TaskKind::AxisAlignment:
+        task.targetDirection = relativeTransform(model, data, task.base, task.link).linear() * task.axisInLink;
+        break;
+    default:
+        break;
+    }
+}
+
 // The targets of the tasks below level 1 whose link `joint` moves and whose base it does not,
 // set to where q puts their links (base link frame).
 void carryTargets(const Model& model, int joint, const Eigen::VectorXd& q, TaskStack& shown)
@@ -67,20 +88,7 @@ void carryTargets(const Model& model, int joint, const Eigen::VectorXd& q, TaskS
             forwardKinematics(model, data, q);
             computed = true;
         }
-        const Eigen::Isometry3d placement = relativeTransform(model, data, task.base, task.link);
-        switch (task.kind) {
-        case TaskKind::Position:
-        case TaskKind::Orientation:
-        case TaskKind::Pose:
-            task.targetPosition = placement * task.pointInLink;
-            task.targetOrientation = Eigen::Quaterniond(placement.linear());
-            break;
-        case TaskKind::AxisAlignment:
-            task.targetDirection = placement.linear() * task.axisInLink;
-            break;
-        default:
-            break;
-        }
+        followLink(model, data, task);
     }
 }
 
@@ -272,6 +280,20 @@ std::string Document::dragTask() const
     return m_drag ? m_drag->task : std::string();
 }
 
+const Task* Document::taskOfLink(int link) const
+{
+    for (const Task& task : m_shown.tasks) {
+        if (!task.enabled || task.id.rfind("pin_", 0) == 0 || task.link < 0 || (task.kind != TaskKind::Position && task.kind != TaskKind::Pose))
+            continue;
+        int carrier = task.link;
+        while (carrier != link && carrier > 0 && m_model->joints[m_model->links[carrier].parentJoint].type == JointType::Fixed)
+            carrier = m_model->links[carrier].parentLink;
+        if (carrier == link)
+            return &task;
+    }
+    return nullptr;
+}
+
 std::string Document::beginDrag(int link, const Eigen::Vector3d& pointInLink)
 {
     if (m_drag)
@@ -282,33 +304,24 @@ std::string Document::beginDrag(int link, const Eigen::Vector3d& pointInLink)
     drag->before = poseSide();
     // a task already on this link, or on a frame fixed to it (a hand on its forearm), is the one
     // the user means to move; pins are moved only by re-pinning
-    for (const Task& task : m_shown.tasks) {
-        if (!task.enabled || task.id.rfind("pin_", 0) == 0 || task.link < 0 || (task.kind != TaskKind::Position && task.kind != TaskKind::Pose))
-            continue;
-        int carrier = task.link;
-        while (carrier != link && carrier > 0 && m_model->joints[m_model->links[carrier].parentJoint].type == JointType::Fixed)
-            carrier = m_model->links[carrier].parentLink;
-        if (carrier == link) {
-            drag->task = task.id;
-            drag->name = taskName(task);
-            break;
-        }
-    }
-    if (drag->task.empty()) {
+    if (const Task* task = taskOfLink(link)) {
+        drag->task = task->id;
+        drag->name = taskName(*task);
+    } else {
         // a temporary task carries the link for the length of the drag only
-        Task task;
-        task.kind = TaskKind::Position;
-        task.id = freshTaskId("drag_" + m_model->links[link].name);
-        task.name = m_model->links[link].name;
-        task.level = 3; // feet pinned first (1), balance second (2), hands third
-        task.base = m_anchor.link;
-        task.link = link;
-        task.pointInLink = pointInLink;
-        task.targetPosition = relativeTransform(*m_model, m_kinematics, m_anchor.link, link) * pointInLink;
-        m_shown.tasks.push_back(task);
-        drag->task = task.id;
+        Task carrier;
+        carrier.kind = TaskKind::Position;
+        carrier.id = freshTaskId("drag_" + m_model->links[link].name);
+        carrier.name = m_model->links[link].name;
+        carrier.level = 3; // feet pinned first (1), balance second (2), hands third
+        carrier.base = m_anchor.link;
+        carrier.link = link;
+        carrier.pointInLink = pointInLink;
+        carrier.targetPosition = relativeTransform(*m_model, m_kinematics, m_anchor.link, link) * pointInLink;
+        m_shown.tasks.push_back(carrier);
+        drag->task = carrier.id;
         drag->temporary = true;
-        drag->name = QString::fromStdString(task.name);
+        drag->name = QString::fromStdString(carrier.name);
     }
     m_drag = std::move(drag);
     return m_drag->task;
@@ -522,17 +535,6 @@ void Document::setPose(const Eigen::VectorXd& q, const QString& text)
         if (task.link < 0 && task.kind != TaskKind::CenterOfMass && task.kind != TaskKind::JointValue)
             continue;
         switch (task.kind) {
-        case TaskKind::Position:
-        case TaskKind::Orientation:
-        case TaskKind::Pose: {
-            const Eigen::Isometry3d placement = relativeTransform(*m_model, data, task.base, task.link);
-            task.targetPosition = placement * task.pointInLink;
-            task.targetOrientation = Eigen::Quaterniond(placement.linear());
-            break;
-        }
-        case TaskKind::AxisAlignment:
-            task.targetDirection = relativeTransform(*m_model, data, task.base, task.link).linear() * task.axisInLink;
-            break;
         case TaskKind::CenterOfMass:
             task.targetPosition = centerOfMass(*m_model, data, task.base);
             break;
@@ -541,6 +543,7 @@ void Document::setPose(const Eigen::VectorXd& q, const QString& text)
                 task.targetValue = after.q[task.dof];
             break;
         default:
+            followLink(*m_model, data, task);
             break;
         }
     }

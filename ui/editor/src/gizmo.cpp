@@ -94,7 +94,6 @@ std::span<const GizmoHandle> handlesOf(GizmoMode mode)
 bool isAxis(GizmoHandle h) { return h == GizmoHandle::AxisX || h == GizmoHandle::AxisY || h == GizmoHandle::AxisZ; }
 bool isPlane(GizmoHandle h) { return h == GizmoHandle::PlaneYZ || h == GizmoHandle::PlaneZX || h == GizmoHandle::PlaneXY; }
 
-int axisIndex(GizmoHandle h) { return handleAxis(h); }
 
 Eigen::Vector3d unitAxis(int axis) { return Eigen::Vector3d::Unit(axis); }
 
@@ -106,7 +105,7 @@ Eigen::Vector3d secondInPlane(int normal) { return unitAxis((normal + 2) % 3); }
 // ends, a square's four corners in order, or a ring's points round, the first repeated last
 std::vector<Eigen::Vector3d> handlePoints(GizmoHandle handle, const Eigen::Vector3d& center, double scale)
 {
-    const int axis = axisIndex(handle);
+    const int axis = handleAxis(handle);
     if (isAxis(handle))
         return {center + axisFromPixels * scale * unitAxis(axis), center + axisToPixels * scale * unitAxis(axis)};
     const Eigen::Vector3d u = firstInPlane(axis) * scale, v = secondInPlane(axis) * scale;
@@ -275,7 +274,7 @@ void Gizmo::draw(render::Scene& scene, GizmoHandle lit) const
             continue;
         const std::vector<Eigen::Vector3d> points = handlePoints(handle, m_center, m_scale);
         const bool highlighted = handle == lit;
-        const Eigen::Vector4f color = highlighted ? hoverColor : axisColor(axisIndex(handle));
+        const Eigen::Vector4f color = highlighted ? hoverColor : axisColor(handleAxis(handle));
         const double widen = highlighted ? 1.5 : 1.0;
         if (isPlane(handle)) {
             render::Polygon square;
@@ -307,7 +306,7 @@ GizmoGrab GizmoGrab::start(const Gizmo& gizmo, const ViewGeometry& view, GizmoHa
     grab.center = grab.grab = gizmo.center();
     grab.press = position;
     const render::Ray ray = view.ray(position);
-    const Eigen::Vector3d axis = unitAxis(axisIndex(handle));
+    const Eigen::Vector3d axis = unitAxis(handleAxis(handle));
     if (isAxis(handle)) {
         if (const auto s = closestOnAxis(ray, grab.center, axis))
             grab.grab = grab.center + *s * axis;
@@ -339,7 +338,7 @@ GizmoGrab GizmoGrab::start(const Gizmo& gizmo, const ViewGeometry& view, GizmoHa
 std::optional<Eigen::Vector3d> GizmoGrab::translation(const ViewGeometry& view, const QPointF& position) const
 {
     const render::Ray ray = view.ray(position);
-    const int index = axisIndex(handle);
+    const int index = handleAxis(handle);
     const Eigen::Vector3d axis = unitAxis(index);
     Eigen::Vector3d delta = Eigen::Vector3d::Zero();
     if (isAxis(handle)) {
@@ -362,7 +361,7 @@ std::optional<double> GizmoGrab::angle(const ViewGeometry& view, const QPointF& 
     if (edgeOn)
         return QPointF::dotProduct(position - press, tangent) / radiusPixels;
     // the angle swept about the axis from the grabbed point of the ring's plane
-    const Eigen::Vector3d axis = unitAxis(axisIndex(handle));
+    const Eigen::Vector3d axis = unitAxis(handleAxis(handle));
     const auto hit = onPlane(view.ray(position), center, axis);
     if (!hit)
         return std::nullopt;

@@ -21,23 +21,6 @@ Eigen::Vector3d worldAxis(DragConstraint constraint)
     }
 }
 
-// The task a drag of `link` moves: a position or pose task on it or on a frame fixed to it, pins
-// excepted (the one Document::beginDrag picks); null when the drag would add a temporary one.
-const Task* taskOfLink(const Document& document, int link)
-{
-    const Model& model = document.model();
-    for (const Task& task : document.stack().tasks) {
-        if (!task.enabled || task.id.rfind("pin_", 0) == 0 || task.link < 0 || (task.kind != TaskKind::Position && task.kind != TaskKind::Pose))
-            continue;
-        int carrier = task.link;
-        while (carrier != link && carrier > 0 && model.joints[model.links[carrier].parentJoint].type == JointType::Fixed)
-            carrier = model.links[carrier].parentLink;
-        if (carrier == link)
-            return &task;
-    }
-    return nullptr;
-}
-
 // A task's target orientation in the world: its own for a pose task, else its link's now.
 Eigen::Quaterniond targetOrientationInWorld(const Document& document, const Task& task)
 {
@@ -139,7 +122,7 @@ std::optional<Eigen::Vector3d> PoseTool::gizmoCenter() const
     const int link = m_document->selectedLink();
     if (link < 0)
         return std::nullopt;
-    if (const Task* task = taskOfLink(*m_document, link))
+    if (const Task* task = m_document->taskOfLink(link))
         return m_document->linkInWorld(task->link) * task->pointInLink;
     return m_document->linkInWorld(link).translation();
 }

@@ -147,6 +147,9 @@ public:
     // cancel (Esc): everything as before the drag, no undo entry.
     void cancelDrag();
     bool isDragging() const { return m_drag != nullptr; }
+    // The task a drag of `link` moves: an enabled position or pose task on it or on a frame fixed
+    // to it, pins excepted; null when a drag would carry the link by a temporary task.
+    const Task* taskOfLink(int link) const;
 
     // ---- gestures: a slider's or the key markers' drag, one undo entry ----
     // Between beginGesture and endGesture, the joint values set (setJointValue) merge into one

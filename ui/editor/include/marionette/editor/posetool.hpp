@@ -27,10 +27,6 @@
 #include <optional>
 #include <string>
 
-namespace marionette::render {
-struct Scene;
-}
-
 namespace marionette::editor {
 
 class Document;
