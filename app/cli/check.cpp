@@ -106,7 +106,7 @@ int runCheck(const Arguments& args)
     Solver solver(loaded->model);
     std::optional<AvoidingSolver> avoiding;
     if (collision && project.collision.avoid)
-        avoiding.emplace(loaded->model, collision, avoidanceSettingsOf(project));
+        avoiding.emplace(loaded->model, collision, avoidanceSettingsOf(project, *loaded->model));
     const SolveFunction solve = avoiding ? avoidingSolverFunction(*avoiding) : solverFunction(solver);
     BakeOptions options;
     options.rate = *rate;

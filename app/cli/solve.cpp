@@ -4,6 +4,7 @@
 #include "commands.hpp"
 
 #include <marionette/avoidance.hpp>
+#include <marionette/setup.hpp>
 #include <marionette/solver.hpp>
 #include <marionette/stack_json.hpp>
 #include <marionette/urdf.hpp>
@@ -123,6 +124,8 @@ int runSolve(const Arguments& args)
         avoidance.margin = *margin;
         avoidance.influence = std::max(avoidance.influence, 2 * *margin);
     }
+    if (avoid)
+        avoidance.supportLinks = supportLinksOf(detectRoles(*model)); // a standing robot's feet stay above the constraints
     SolverOptions options = document->options;
     if (parser.value("--timeout-ms"))
         options.timeBudgetMs = *timeout;

@@ -392,9 +392,12 @@ bool linksInContact(const CollisionModel& collision, CollisionData& workspace, i
     return false;
 }
 
-void pairDistances(const CollisionModel& collision, CollisionData& workspace, double within, std::vector<PairDistance>& out)
+namespace {
+
+// the nearest points of one pair's shapes whose bounding boxes come within `within` (m);
+// infinite distance when none do
+PairDistance nearestOfPair(const CollisionModel& collision, CollisionData& workspace, int p, double within)
 {
-    out.clear();
     auto& objects = workspace.impl().objects;
     fcl::DistanceRequestd request;
     request.enable_nearest_points = true;
@@ -402,41 +405,57 @@ void pairDistances(const CollisionModel& collision, CollisionData& workspace, do
     // no convex-convex distance: overlapping shapes get their depth from a contact query instead
     request.enable_signed_distance = false;
     request.gjk_solver_type = fcl::GST_LIBCCD;
-    fcl::CollisionRequestd contactRequest(1, true);
-    for (std::size_t p = 0; p < collision.pairs.size(); ++p) {
-        const CollisionPair& pair = collision.pairs[p];
-        if (!checked(pair.state))
-            continue;
-        PairDistance nearest;
-        nearest.pair = static_cast<int>(p);
-        nearest.distance = std::numeric_limits<double>::infinity();
-        for (const int a : collision.linkShapes[pair.first])
-            for (const int b : collision.linkShapes[pair.second]) {
-                if (boxGap(objects[a].getAABB(), objects[b].getAABB()) > within)
-                    continue;
-                fcl::DistanceResultd result;
-                fcl::distance(&objects[a], &objects[b], request, result);
-                if (result.min_distance <= 0.0) {
-                    // in contact: the negated penetration depth, the contact point on both
-                    fcl::CollisionResultd contact;
-                    fcl::collide(&objects[a], &objects[b], contactRequest, contact);
-                    result.min_distance = 0.0;
-                    if (contact.numContacts() > 0) {
-                        const fcl::Contactd& c = contact.getContact(0);
-                        result.min_distance = -c.penetration_depth;
-                        result.nearest_points[0] = c.pos;
-                        result.nearest_points[1] = c.pos - c.penetration_depth * c.normal;
-                    }
-                }
-                if (result.min_distance < nearest.distance) {
-                    nearest.distance = result.min_distance;
-                    nearest.pointOnFirst = result.nearest_points[0];
-                    nearest.pointOnSecond = result.nearest_points[1];
+    const fcl::CollisionRequestd contactRequest(1, true);
+    const CollisionPair& pair = collision.pairs[std::size_t(p)];
+    PairDistance nearest;
+    nearest.pair = p;
+    nearest.distance = std::numeric_limits<double>::infinity();
+    for (const int a : collision.linkShapes[pair.first])
+        for (const int b : collision.linkShapes[pair.second]) {
+            if (boxGap(objects[a].getAABB(), objects[b].getAABB()) > within)
+                continue;
+            fcl::DistanceResultd result;
+            fcl::distance(&objects[a], &objects[b], request, result);
+            if (result.min_distance <= 0.0) {
+                // in contact: the negated penetration depth, the contact point on both
+                fcl::CollisionResultd contact;
+                fcl::collide(&objects[a], &objects[b], contactRequest, contact);
+                result.min_distance = 0.0;
+                if (contact.numContacts() > 0) {
+                    const fcl::Contactd& c = contact.getContact(0);
+                    result.min_distance = -c.penetration_depth;
+                    result.nearest_points[0] = c.pos;
+                    result.nearest_points[1] = c.pos - c.penetration_depth * c.normal;
                 }
             }
+            if (result.min_distance < nearest.distance) {
+                nearest.distance = result.min_distance;
+                nearest.pointOnFirst = result.nearest_points[0];
+                nearest.pointOnSecond = result.nearest_points[1];
+            }
+        }
+    return nearest;
+}
+
+} // namespace
+
+void pairDistances(const CollisionModel& collision, CollisionData& workspace, double within, std::vector<PairDistance>& out)
+{
+    out.clear();
+    for (std::size_t p = 0; p < collision.pairs.size(); ++p) {
+        if (!checked(collision.pairs[p].state))
+            continue;
+        const PairDistance nearest = nearestOfPair(collision, workspace, int(p), within);
         if (std::isfinite(nearest.distance))
             out.push_back(nearest);
     }
+}
+
+void pairDistances(const CollisionModel& collision, CollisionData& workspace, double within, const std::vector<int>& pairs, std::vector<PairDistance>& out)
+{
+    out.clear();
+    for (const int p : pairs)
+        out.push_back(nearestOfPair(collision, workspace, p, within));
 }
 
 std::string collisionModelKey(const Project& project, const std::string& projectPath)

@@ -22,7 +22,7 @@ Result<ExportSummary> exportClip(const Project& project, const std::shared_ptr<c
     Solver solver(model);
     std::optional<AvoidingSolver> avoiding;
     if (collision && project.collision.avoid)
-        avoiding.emplace(model, collision, avoidanceSettingsOf(project));
+        avoiding.emplace(model, collision, avoidanceSettingsOf(project, *model));
     auto baked = bakeClip(project, *model, clip, avoiding ? avoidingSolverFunction(*avoiding) : solverFunction(solver), options);
     if (!baked)
         return baked.error();

@@ -2,6 +2,7 @@
 
 #include "marionette/feasibility.hpp"
 
+#include "marionette/avoidance.hpp"
 #include "marionette/collision.hpp"
 #include "marionette/kinematics.hpp"
 
@@ -176,6 +177,14 @@ void checkSelfCollision(const Project& project, const Model& model, const BakedC
     CollisionData workspace(collision);
     std::vector<PairDistance> distances;
     std::vector<double> perPair(collision.pairs.size());
+    // the margins avoidance keeps, when it is on
+    std::vector<double> margins;
+    if (project.collision.avoid) {
+        const Task* rest = project.stack.stack.restPoseTask(model.dofCount());
+        AvoidanceSettings settings;
+        settings.margin = project.collision.margin;
+        margins = pairMargins(model, collision, settings, rest ? rest->restPose : Eigen::VectorXd::Zero(model.dofCount()));
+    }
     std::vector<std::vector<double>> byFrame(collision.pairs.size());
     for (int f = 0; f < baked.frameCount(); ++f) {
         forwardKinematics(model, data, baked.positions.col(f));
@@ -184,6 +193,11 @@ void checkSelfCollision(const Project& project, const Model& model, const BakedC
         std::fill(perPair.begin(), perPair.end(), std::numeric_limits<double>::infinity());
         for (const PairDistance& d : distances) {
             perPair[d.pair] = d.distance;
+            if (!margins.empty() && margins[d.pair] - d.distance > report.marginShortfall) {
+                report.marginShortfall = margins[d.pair] - d.distance;
+                const CollisionPair& pair = collision.pairs[d.pair];
+                report.shortfallPair = model.links[pair.first].name + " / " + model.links[pair.second].name;
+            }
             if (d.distance < report.smallestCollisionDistance) {
                 report.smallestCollisionDistance = d.distance;
                 const CollisionPair& pair = collision.pairs[d.pair];
@@ -361,6 +375,8 @@ nlohmann::json reportToJson(const FeasibilityReport& report)
             {"collision_distance_m", report.smallestCollisionDistance},
             {"closest_pair", report.closestPair},
             {"closest_time_s", report.closestTime},
+            {"margin_shortfall_m", report.shortfallPair.empty() ? nlohmann::json(nullptr) : nlohmann::json(report.marginShortfall)},
+            {"shortfall_pair", report.shortfallPair},
             {"violations", violations}};
 }
 
@@ -390,6 +406,12 @@ std::string reportToText(const FeasibilityReport& report)
         else
             text << "  closest link pair " << report.closestPair << ": " << formatNumber(report.smallestCollisionDistance, 3) << " m at "
                  << formatNumber(report.closestTime) << " s\n";
+        if (!report.shortfallPair.empty()) {
+            if (report.marginShortfall <= 0.0)
+                text << "  avoidance: every checked pair keeps its margin\n";
+            else
+                text << "  avoidance: " << report.shortfallPair << " comes " << formatNumber(report.marginShortfall * 1e3, 2) << " mm inside its margin\n";
+        }
     }
     if (report.timingFactor > 1.0)
         text << "  timing: playing " << formatNumber(report.timingFactor, 5)

@@ -157,6 +157,8 @@ std::optional<Error> validate(const Model& model, const Task& task)
     auto selectionOk = [](const AxisSelection& s) { return s.frame.allFinite(); };
     if (!selectionOk(task.linearAxes) || !selectionOk(task.angularAxes))
         return taskError(task, "axis selection frame is not finite");
+    if (task.oneSided && (task.kind != TaskKind::Position || task.linearAxes.count() != 1))
+        return taskError(task, "a one-sided task is a position task with one controlled axis");
     switch (task.kind) {
     case TaskKind::Position:
     case TaskKind::Pose:
@@ -230,8 +232,9 @@ struct Solver::Workspace {
         int dim = 0;
         double sqrtWeight = 1.0;
         double residual = 0.0;
-        // a centre of mass well inside its region: the task asks nothing and its rows are zero,
-        // so it does not hold the levels below (an inequality, active near and beyond its edge)
+        // a centre of mass well inside its region, a one-sided point on its free side: the task
+        // asks nothing and its rows are zero, so it does not hold the levels below (an
+        // inequality, active near and beyond its edge)
         bool free = false;
     };
     struct Group {
@@ -351,6 +354,7 @@ struct Solver::Workspace {
     bool timed = false;
     std::chrono::steady_clock::time_point deadline;
     bool outOfTime = false;
+    const std::function<void(const KinematicsData&)>* beforeTasks = nullptr; // SolverOptions::beforeTasks of the solve
     bool gaussNewtonOnly = false; // levelStep leaves Newton's model out
     bool projectedNewton = false; // levelStep's Newton step is projected onto the limits, not clamped
     std::string overrun; // what did not fit in the budget, for the result's note
@@ -398,6 +402,8 @@ struct Solver::Workspace {
 void Solver::Workspace::evaluate(const Model& model, const Eigen::VectorXd& config, int lastGroup)
 {
     forwardKinematics(model, kin, config);
+    if (beforeTasks && *beforeTasks)
+        (*beforeTasks)(kin);
     jacobiansValid = -1;
     for (Item& item : items) {
         if (item.group > lastGroup)
@@ -405,7 +411,7 @@ void Solver::Workspace::evaluate(const Model& model, const Eigen::VectorXd& conf
         auto segment = e.segment(item.row, item.dim);
         double depth = 0.0;
         taskError(model, kin, *item.task, segment, &depth);
-        item.free = !item.task->region.empty() && depth > kRegionBand;
+        item.free = (!item.task->region.empty() && depth > kRegionBand) || (item.task->oneSided && depth > 0.0);
         item.residual = segment.norm();
         segment *= item.sqrtWeight;
         if (item.task->kind == TaskKind::Posture && item.task->restWeights.size() == n)
@@ -845,6 +851,7 @@ std::optional<Error> Solver::prepare(const TaskStack& stack, const Eigen::Vector
         if (task.enabled)
             if (auto error = validate(model, task))
                 return *error;
+    w.beforeTasks = &options.beforeTasks;
 
     // limits: the URDF's, narrowed by the options
     w.lower = model.lowerLimits();
@@ -1097,7 +1104,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                 }
                 group.mu = std::clamp(group.mu, 1e-12, 1e12);
             }
-            if (group.newtonAllowed && !group.newtonOn && options.newtonSteps) {
+            if (group.newtonAllowed && !group.newtonOn && options.newtonSteps && !options.beforeTasks) {
                 const bool slowStep = !accepted || before - group.residual < kSlowReduction * before;
                 group.slow = slowStep && worthStep && w.levelHasError(k, options.tolerance) ? group.slow + 1 : 0;
                 group.newtonOn = group.slow >= kSlowIterations && w.nonlinearLevel(k);
@@ -1183,6 +1190,8 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
     if (!leftOut.empty()) {
         // the levels left out: their residuals at the final configuration, and the budget spent
         forwardKinematics(model, w.kin, w.q);
+        if (options.beforeTasks)
+            options.beforeTasks(w.kin);
         Eigen::VectorXd error;
         for (auto& item : w.items)
             if (item.group > lastGroup) {

@@ -199,6 +199,12 @@ void taskError(const Model& model, const KinematicsData& data, const Task& task,
     case TaskKind::Position: {
         const Eigen::Vector3d current = inBase(data, task.base, task.link) * task.pointInLink;
         selectVector(task.linearAxes, task.targetPosition - current, error, 0);
+        if (task.oneSided && error.size() == 1) {
+            // short by at most the slack, or beyond the target: nothing asked
+            if (regionDepth)
+                *regionDepth = std::max(0.0, task.oneSidedSlack - error[0]);
+            error[0] = error[0] > task.oneSidedSlack ? error[0] : 0.0;
+        }
         break;
     }
     case TaskKind::Orientation: {

@@ -93,9 +93,10 @@ void TestCliCollision::avoidanceKeepsTheMargin()
     const QJsonObject clip = parse(run.out)["clips"].toArray()[0].toObject();
     for (const QJsonValue& value : clip["violations"].toArray())
         QVERIFY2(value.toObject()["kind"].toString() != "self_collision", qPrintable(value.toObject()["subject"].toString()));
-    // every checked pair stays the margin apart (to half a millimetre: the active set's last
-    // linearisation), at every frame
-    QVERIFY2(clip["collision_distance_m"].toDouble() >= 0.01 - 5e-4, qPrintable(QString::number(clip["collision_distance_m"].toDouble())));
+    // every checked pair keeps its margin (to a tenth of a millimetre), at every frame: 1 cm, or
+    // for the hips and thighs, which rest 4.7 mm apart, what they have at rest
+    QVERIFY2(clip["margin_shortfall_m"].toDouble() <= 1e-4, qPrintable(clip["shortfall_pair"].toString() + " " + QString::number(clip["margin_shortfall_m"].toDouble())));
+    QVERIFY(clip["collision_distance_m"].toDouble() > 0.004);
     // the hand cannot reach its target inside the chest: that task is what gives way
     bool handGaveWay = false;
     for (const QJsonValue& value : clip["violations"].toArray())

@@ -265,7 +265,7 @@ void TestDocument::previewEqualsBake()
         options.readMesh = render::meshPointsReader();
         auto collision = projectCollisionModel(loaded->project, *loaded->model, file.toStdString(), options, warnings);
         QVERIFY(collision);
-        avoiding.emplace(loaded->model, std::make_shared<const CollisionModel>(std::move(collision.value())), avoidanceSettingsOf(loaded->project));
+        avoiding.emplace(loaded->model, std::make_shared<const CollisionModel>(std::move(collision.value())), avoidanceSettingsOf(loaded->project, *loaded->model));
     }
     for (const Clip& clip : loaded->project.clips) {
         // the clip's own timing: the bake's easing of the ends (a retiming on top of the evaluator)

@@ -4,9 +4,12 @@
 
 #include "testsupport.hpp"
 
+#include <marionette/avoidance.hpp>
 #include <marionette/collision.hpp>
 #include <marionette/kinematics.hpp>
 #include <marionette/project.hpp>
+#include <marionette/setup.hpp>
+#include <marionette/solver.hpp>
 #include <marionette/render/meshpoints.hpp>
 #include <marionette/urdf.hpp>
 
@@ -31,6 +34,9 @@ private slots:
     void sharedRobots();
     void srdfPairsAreHonoured();
     void userChoicesAreSavedInTheProject();
+    void avoidanceLeavesTheRestPose_data();
+    void avoidanceLeavesTheRestPose();
+    void handDraggedIntoTheTorsoStopsAtTheMargin();
 };
 
 namespace {
@@ -158,6 +164,35 @@ CollisionModel build(const Model& model, int samples = 3000)
     if (!built)
         qFatal("%s", built.error().message().c_str());
     return std::move(built.value());
+}
+
+// every checked pair's distance at q against its avoidance margin: the most it falls short (m;
+// negative when every pair is clear), and which pair
+double shortfall(const Model& model, const CollisionModel& collision, const std::vector<double>& margins, const Eigen::VectorXd& q, std::string* pairName)
+{
+    KinematicsData data(model);
+    CollisionData workspace(collision);
+    std::vector<PairDistance> distances;
+    forwardKinematics(model, data, q);
+    placeShapes(collision, data, workspace);
+    pairDistances(collision, workspace, 0.05, distances);
+    double worst = -std::numeric_limits<double>::infinity();
+    for (const PairDistance& d : distances)
+        if (margins[d.pair] - d.distance > worst) {
+            worst = margins[d.pair] - d.distance;
+            if (pairName)
+                *pairName = model.links[collision.pairs[d.pair].first].name + " / " + model.links[collision.pairs[d.pair].second].name;
+        }
+    return worst;
+}
+
+// the stack's task on a link (the hand a drag moves)
+Task* taskOnLink(TaskStack& stack, int link)
+{
+    for (Task& task : stack.tasks)
+        if (task.link == link && task.kind != TaskKind::LoopClosure)
+            return &task;
+    return nullptr;
 }
 
 QString name(PairState state) { return QString::fromUtf8(toString(state).data(), qsizetype(toString(state).size())); }
@@ -362,6 +397,139 @@ void TestCollision::userChoicesAreSavedInTheProject()
     QVERIFY(warnings.empty());
     QCOMPARE(stateOf(*model, *collision, "l_lower_arm", "r_lower_arm"), name(PairState::UserDisabled));
     QCOMPARE(stateOf(*model, *collision, "torso", "l_shoulder"), name(PairState::UserEnabled));
+}
+
+void TestCollision::avoidanceLeavesTheRestPose_data()
+{
+    QTest::addColumn<QString>("project"); // empty: the kid fresh from its URDF, at its ready pose
+    QTest::newRow("kid, ready pose") << QString();
+    for (const char* name : {"kid_wave", "kid_hug", "kid_squat", "kid_kick"})
+        QTest::newRow(name) << QStringLiteral(MARIONETTE_ROBOTS_DIR "/../resources/projects/%1.marionette").arg(QLatin1String(name));
+}
+
+void TestCollision::avoidanceLeavesTheRestPose()
+{
+    // Turning avoidance on must not move a robot standing at its rest pose: a pair that rests
+    // inside the margin (the sample projects' hips and thighs, 4.7 mm apart) keeps the distance it
+    // has there instead of being pushed out to the margin, which moved the whole pose
+    QFETCH(QString, project);
+    std::shared_ptr<const Model> model;
+    StackDocument stack;
+    if (project.isEmpty()) {
+        model = load(test::robotPath("kid/kid.urdf"));
+        stack = setupRobot(*model).stack;
+    } else {
+        auto loaded = loadProject(project.toStdString());
+        QVERIFY2(loaded, loaded ? "" : loaded.error().message().c_str());
+        model = loaded->model;
+        stack = loaded->project.stack;
+    }
+    const Task* rest = stack.stack.restPoseTask(model->dofCount());
+    QVERIFY(rest);
+    const auto collision = std::make_shared<const CollisionModel>(build(*model));
+    AvoidanceSettings settings; // the default 1 cm margin
+    const std::vector<double> margins = pairMargins(*model, *collision, settings, rest->restPose);
+    int closer = 0;
+    for (std::size_t p = 0; p < margins.size(); ++p)
+        if (margins[p] < settings.margin) {
+            ++closer;
+            qInfo("%s / %s rests %.2f mm apart", model->links[collision->pairs[p].first].name.c_str(), model->links[collision->pairs[p].second].name.c_str(),
+                  (margins[p] + 1e-4) * 1e3);
+        }
+    // the rest pose is clear of every margin
+    QVERIFY(shortfall(*model, *collision, margins, rest->restPose, nullptr) <= 0.0);
+    // and the stack solved from it is the same with avoidance as without
+    Solver plain(model);
+    AvoidingSolver avoiding(model, collision, settings);
+    auto without = plain.solve(stack.stack, rest->restPose, stack.options);
+    auto with = avoiding.solve(stack.stack, rest->restPose, stack.options);
+    QVERIFY(without && with);
+    std::string pair;
+    if (shortfall(*model, *collision, margins, without->q, &pair) <= 0.0) {
+        const double moved = (with->q - without->q).cwiseAbs().maxCoeff();
+        QVERIFY2(moved < 1e-9, qPrintable(QString("avoidance moved the pose by %1 rad").arg(moved)));
+    } else {
+        qInfo("the stack's own solve brings %s inside its margin: avoidance moves it", pair.c_str());
+        QVERIFY(shortfall(*model, *collision, margins, with->q, nullptr) < 5e-4);
+    }
+    // the margins are the solver's own
+    QVERIFY(avoiding.margins() == margins);
+    qInfo("%d pairs rest closer than the margin", closer);
+}
+
+void TestCollision::handDraggedIntoTheTorsoStopsAtTheMargin()
+{
+    // a drag of the kid's right hand into its chest, step by step as the editor solves it (each
+    // step from the last pose): the arm stops at the margin, every pair keeps its margin, the
+    // feet stay pinned and balance holds, and the legs do not fold into other contacts (with
+    // constraints linearised once per solve and placed above the feet's pins, they did: the right
+    // foot left its pin by 10 cm); dragged back, the hand follows
+    const auto model = load(test::robotPath("kid/kid.urdf"));
+    const auto collision = std::make_shared<const CollisionModel>(build(*model));
+    const RobotSetup setup = setupRobot(*model);
+    AvoidanceSettings settings;
+    for (const Foot& foot : setup.roles.feet)
+        settings.supportLinks.push_back(foot.link);
+    AvoidingSolver avoiding(model, collision, settings);
+    TaskStack stack = setup.stack.stack;
+    Task* hand = taskOnLink(stack, setup.roles.rightHand);
+    QVERIFY(hand && hand->kind == TaskKind::Position);
+    KinematicsData data(*model);
+    forwardKinematics(*model, data, setup.restPose);
+    const Eigen::Vector3d from = hand->targetPosition;
+    const Eigen::Isometry3d torso = relativeTransform(*model, data, hand->base, model->findLink("torso"));
+    const Eigen::Vector3d to = torso.translation(); // the torso's origin, in the hand task's base frame (m)
+    QVERIFY((to - from).norm() > 0.1);
+    const std::vector<double> margins = pairMargins(*model, *collision, AvoidanceSettings{}, setup.restPose);
+    Eigen::VectorXd q = setup.restPose;
+    double worst = -1.0;
+    std::string worstPair;
+    constexpr int steps = 40;
+    int exhausted = 0;
+    for (int step = 1; step <= steps; ++step) {
+        hand->targetPosition = from + (to - from) * (double(step) / steps);
+        auto solved = avoiding.solve(stack, q, setup.stack.options);
+        QVERIFY2(solved, solved ? "" : solved.error().message().c_str());
+        exhausted += solved->status == SolveStatus::BudgetExhausted;
+        q = solved->q;
+        std::string pair;
+        const double s = shortfall(*model, *collision, margins, q, &pair);
+        if (s > worst) {
+            worst = s;
+            worstPair = pair;
+        }
+        // the levels above the hand hold: the feet and the balance
+        for (const TaskReport& report : solved->tasks)
+            if (report.level < hand->level)
+                QVERIFY2(report.residual < 1e-4, qPrintable(QString("step %1: %2 off by %3").arg(step).arg(QString::fromStdString(report.id)).arg(report.residual)));
+    }
+    // no pair comes inside its margin by more than half a millimetre (the constraints' linearisation)
+    QVERIFY2(worst < 5e-4, qPrintable(QString("%1 is %2 mm inside its margin").arg(QString::fromStdString(worstPair)).arg(worst * 1e3)));
+    // the hand stopped short of its target inside the chest
+    forwardKinematics(*model, data, q);
+    const Eigen::Vector3d reached = relativeTransform(*model, data, hand->base, hand->link) * hand->pointInLink;
+    QVERIFY((reached - to).norm() > 0.03);
+    // the legs barely move: what gives way is the hand, not the stance
+    double legs = 0.0;
+    for (int d = 0; d < model->dofCount(); ++d) {
+        const std::string& joint = model->joints[model->dofJoints[d]].name;
+        if (joint.find("hip") != std::string::npos || joint.find("knee") != std::string::npos || joint.find("ankle") != std::string::npos)
+            legs = std::max(legs, std::abs(q[d] - setup.restPose[d]));
+    }
+    qInfo("legs moved by up to %.3f rad; the closest pair is %.2f mm inside its margin; %d of %d steps spent the budget", legs, worst * 1e3, exhausted, steps);
+    QVERIFY2(legs < 0.1, qPrintable(QString::number(legs)));
+    // and every step settles (a frame of the editor's drag ends its solve)
+    QCOMPARE(exhausted, 0);
+    // dragged back out, the hand does not stick to the chest: it follows to where it started
+    for (int step = steps - 1; step >= 0; --step) {
+        hand->targetPosition = from + (to - from) * (double(step) / steps);
+        auto solved = avoiding.solve(stack, q, setup.stack.options);
+        QVERIFY(solved);
+        q = solved->q;
+    }
+    forwardKinematics(*model, data, q);
+    const Eigen::Vector3d back = relativeTransform(*model, data, hand->base, hand->link) * hand->pointInLink;
+    QVERIFY2((back - from).norm() < 1e-4, qPrintable(QString::number((back - from).norm())));
 }
 
 QTEST_GUILESS_MAIN(TestCollision)

@@ -131,6 +131,9 @@ void placeShapes(const CollisionModel& collision, const KinematicsData& data, Co
 // Distance of every checked pair whose shapes' bounding boxes come within `within` (m) of each
 // other, into `out` (cleared first). Call placeShapes first.
 void pairDistances(const CollisionModel& collision, CollisionData& workspace, double within, std::vector<PairDistance>& out);
+// The same for the listed pairs only (indices into CollisionModel::pairs), one result each, in
+// their order: distance infinity for a pair whose shapes do not come within `within`.
+void pairDistances(const CollisionModel& collision, CollisionData& workspace, double within, const std::vector<int>& pairs, std::vector<PairDistance>& out);
 
 // Whether two links touch (any shape of one against any of the other). Call placeShapes first.
 bool linksInContact(const CollisionModel& collision, CollisionData& workspace, int first, int second);

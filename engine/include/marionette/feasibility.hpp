@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -61,6 +62,10 @@ struct FeasibilityReport {
     double smallestCollisionDistance = 0.0; // m, between any checked link pair over the clip (within the influence distance)
     std::string closestPair;                // "link_a / link_b", empty when no pair came within it
     double closestTime = 0.0;               // s, playback time of that approach
+    // with avoidance on: the most any checked pair comes inside its own margin over the clip (m,
+    // pairMargins at the stack's rest pose; ≤ 0 when every pair keeps it), and which pair
+    double marginShortfall = -std::numeric_limits<double>::infinity();
+    std::string shortfallPair;
 
     bool feasible() const { return violations.empty(); }
     // whether scaling time would remove every violation (only velocity and acceleration ones)

@@ -11,6 +11,7 @@
 #include "marionette/tasks.hpp"
 
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -34,6 +35,14 @@ struct SolverOptions {
     // a level that converges linearly (a target out of reach, an optimum at a singularity) takes
     // Newton steps with the finite-difference Hessian of its Lagrangian once Gauss–Newton slows
     bool newtonSteps = true;
+    // Called after every forward-kinematics pass of the solve, before the tasks' errors and
+    // Jacobians are taken there: a caller re-linearises tasks of a stack it owns at the new
+    // kinematics (avoidance.hpp moves its self-collision constraints to each pair's witness
+    // points at that configuration, so that their error is the pair's true distance). It may
+    // change the tasks' targets, points and axes, never their kinds or dimensions; the stack
+    // must outlive the solve. No Newton steps are taken while it is set (their finite-difference
+    // Hessians would not see it).
+    std::function<void(const KinematicsData&)> beforeTasks;
 };
 
 enum class SolveStatus {

@@ -80,6 +80,17 @@ struct Task {
     // it the task asks nothing and leaves the lower levels free; outside, its error is the way
     // back to the polygon's edge.
     std::vector<Eigen::Vector2d> region;
+    // Position with one controlled axis: one-sided, a halfspace. The task asks nothing while the
+    // point is short of its target by at most `oneSidedSlack` (or beyond it), and its rows are
+    // then zero, so the levels below are free; further short, its error is the whole way to the
+    // target, so that a point pushed back lands `oneSidedSlack` on the free side and the
+    // second-order drift of the levels below has room there before the task asks anything again.
+    // No band holds the point near the edge as the balance region's does: a pair of links held
+    // there would freeze the joints between them for every level below (measured on the bundled
+    // humanoid's hips, which rest at the self-collision margin). The self-collision constraints of
+    // avoidance.hpp: a witness point kept the margin beyond the plane through the other link's.
+    bool oneSided = false;
+    double oneSidedSlack = 0.0; // m
 
     // LoopClosure: `otherLink` as seen from `link` when the loop is closed
     int otherLink = -1;
@@ -96,7 +107,9 @@ struct Task {
 // (dimension × dofCount, multiplied by M) of a task for the kinematics in `data`.
 // Call forwardKinematics first.
 // A centre-of-mass task with a region: `regionDepth`, when given, receives how far inside the
-// region the centre of mass is (m; 0 on the edge or outside, +∞ for a task without a region).
+// region the centre of mass is (m; 0 on the edge or outside, +∞ for a task without a region);
+// a one-sided position task: how far inside its free side the point is, from the edge where
+// the task starts to push (m; 0 on the edge or short of it).
 void taskError(const Model& model, const KinematicsData& data, const Task& task, Eigen::Ref<Eigen::VectorXd> error,
                double* regionDepth = nullptr);
 // Whether a task's region is usable: at least three corners, finite, convex, counter-clockwise,

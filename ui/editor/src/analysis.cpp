@@ -121,7 +121,7 @@ void ClipAnalysis::runNow()
         Solver solver(model);
         std::optional<AvoidingSolver> avoiding;
         if (collision && project.collision.avoid)
-            avoiding.emplace(model, collision, avoidanceSettingsOf(project));
+            avoiding.emplace(model, collision, avoidanceSettingsOf(project, *model));
         BakeOptions options;
         options.cancelled = [cancel] { return cancel->load(); };
         auto baked = bakeClip(project, *model, copy, avoiding ? avoidingSolverFunction(*avoiding) : solverFunction(solver), options);

@@ -420,7 +420,7 @@ AvoidingSolver* Document::avoidingSolver()
             emit message(tr("Self-collision avoidance is off: %1").arg(QString::fromStdString(built.error().message())));
         } else {
             m_avoiding = std::make_unique<AvoidingSolver>(m_model, std::make_shared<const CollisionModel>(std::move(built.value())),
-                                                          avoidanceSettingsOf(m_project));
+                                                          avoidanceSettingsOf(m_project, *m_model));
         }
     }
     return m_avoiding.get();
