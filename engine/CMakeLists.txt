@@ -14,6 +14,16 @@ add_library(marionette_engine STATIC
   src/kinematics.cpp
   src/posing.cpp
   src/tasks.cpp
+  src/task_kinds/registry.cpp
+  src/task_kinds/support.cpp
+  src/task_kinds/position.cpp
+  src/task_kinds/orientation.cpp
+  src/task_kinds/axis_alignment.cpp
+  src/task_kinds/pose.cpp
+  src/task_kinds/center_of_mass.cpp
+  src/task_kinds/joint_value.cpp
+  src/task_kinds/posture.cpp
+  src/task_kinds/loop_closure.cpp
   src/solver.cpp
   src/stack_json.cpp
   src/chain_ik.cpp

@@ -53,6 +53,8 @@
 
 #include "marionette/solver.hpp"
 
+#include "marionette/task_kind.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <Eigen/QR>
@@ -142,7 +144,6 @@ bool validLink(const Model& model, int link) { return link >= 0 && link < model.
 // rejects what must never reach the solver: NaN/inf, unknown links and joints, bad sizes
 std::optional<Error> validate(const Model& model, const Task& task)
 {
-    const int n = model.dofCount();
     if (!std::isfinite(task.weight) || task.weight <= 0.0)
         return taskError(task, "weight must be finite and positive");
     if (task.kind != TaskKind::LoopClosure && task.level < 1)
@@ -157,57 +158,8 @@ std::optional<Error> validate(const Model& model, const Task& task)
     auto selectionOk = [](const AxisSelection& s) { return s.frame.allFinite(); };
     if (!selectionOk(task.linearAxes) || !selectionOk(task.angularAxes))
         return taskError(task, "axis selection frame is not finite");
-    switch (task.kind) {
-    case TaskKind::Position:
-    case TaskKind::Pose:
-    case TaskKind::Orientation:
-    case TaskKind::AxisAlignment:
-        if (auto error = needLink(task.link, "effector"))
-            return error;
-        if (!task.pointInLink.allFinite())
-            return taskError(task, "point on the link is not finite");
-        if (!task.targetPosition.allFinite())
-            return taskError(task, "target position is not finite");
-        if (!task.targetOrientation.coeffs().allFinite() || task.targetOrientation.norm() < 1e-9)
-            return taskError(task, "target orientation is not a finite non-zero quaternion");
-        if (task.kind == TaskKind::AxisAlignment) {
-            if (!task.axisInLink.allFinite() || task.axisInLink.norm() < 1e-9)
-                return taskError(task, "link axis is not a finite non-zero vector");
-            if (!task.targetDirection.allFinite() || task.targetDirection.norm() < 1e-9)
-                return taskError(task, "target direction is not a finite non-zero vector");
-        }
-        break;
-    case TaskKind::CenterOfMass:
-        if (!task.targetPosition.allFinite())
-            return taskError(task, "target position is not finite");
-        if (model.totalMass <= 0.0)
-            return taskError(task, "the robot has no mass");
-        if (!validRegion(task))
-            return taskError(task, "region is not a convex counter-clockwise polygon around the target, on two controlled axes");
-        break;
-    case TaskKind::JointValue:
-        if (task.dof < 0 || task.dof >= n)
-            return taskError(task, "unknown degree of freedom " + std::to_string(task.dof));
-        if (!std::isfinite(task.targetValue))
-            return taskError(task, "target value is not finite");
-        break;
-    case TaskKind::Posture:
-        if (task.restPose.size() != n)
-            return taskError(task, "rest pose has " + std::to_string(task.restPose.size()) + " values, the robot " + std::to_string(n) + " degrees of freedom");
-        if (!task.restPose.allFinite())
-            return taskError(task, "rest pose is not finite");
-        if (task.restWeights.size() && (task.restWeights.size() != n || !task.restWeights.allFinite() || (task.restWeights.array() <= 0.0).any()))
-            return taskError(task, "rest weights need one finite positive value per degree of freedom");
-        break;
-    case TaskKind::LoopClosure:
-        if (auto error = needLink(task.link, "first"))
-            return error;
-        if (auto error = needLink(task.otherLink, "second"))
-            return error;
-        if (!task.closureOffset.matrix().allFinite())
-            return taskError(task, "closure offset is not finite");
-        break;
-    }
+    if (auto reason = behaviourOf(task.kind).validate(model, task))
+        return taskError(task, *reason);
     return std::nullopt;
 }
 

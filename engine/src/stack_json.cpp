@@ -1,10 +1,14 @@
 // The stack format: reading, with errors that name the file, the task and the member, and
-// writing. Over 600 lines on purpose: each member of each task kind is read and written side by
-// side, so that the reader and the writer cannot drift apart.
+// writing. The members every task has are read and written here; each kind reads and writes its
+// own beside its error and Jacobian (engine/src/task_kinds/), so that its reader and its writer
+// cannot drift apart.
 
 #include "marionette/stack_json.hpp"
 
 #include "marionette/input.hpp"
+#include "marionette/task_kind.hpp"
+
+#include "stack_format.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -16,201 +20,22 @@
 
 namespace marionette {
 
-namespace {
-
 using nlohmann::json;
 
-const std::pair<const char*, TaskKind> kKinds[] = {
-    {"position", TaskKind::Position},          {"orientation", TaskKind::Orientation}, {"axis_alignment", TaskKind::AxisAlignment},
-    {"pose", TaskKind::Pose},                  {"center_of_mass", TaskKind::CenterOfMass}, {"joint_value", TaskKind::JointValue},
-    {"posture", TaskKind::Posture},            {"loop_closure", TaskKind::LoopClosure}};
+namespace {
 
-json vector3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-json quaternion(const Eigen::Quaterniond& q) { return json{{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}}; }
-
-bool isIdentity(const Eigen::Matrix3d& m) { return m.isApprox(Eigen::Matrix3d::Identity(), 1e-15); }
-
-json selectionToJson(const AxisSelection& selection)
+// "position, orientation, ...": every kind's format name
+std::string kindNames()
 {
-    json out;
-    const int count = selection.count();
-    const char* names[] = {"x", "y", "z"};
-    if (count == 3) {
-        out["select"] = "all";
-    } else if (count == 2) {
-        out["select"] = "line";
-        for (int i = 0; i < 3; ++i)
-            if (!selection.axes[i])
-                out["along"] = names[i];
-    } else if (count == 1) {
-        out["select"] = "axis";
-        for (int i = 0; i < 3; ++i)
-            if (selection.axes[i])
-                out["axis"] = names[i];
-    } else {
-        out["select"] = "none";
-    }
-    if (!isIdentity(selection.frame))
-        out["frame"] = quaternion(Eigen::Quaterniond(selection.frame));
-    return out;
+    std::string names;
+    for (const TaskKindBehaviour* behaviour : taskKinds())
+        names += (names.empty() ? "" : ", ") + std::string(behaviour->name);
+    return names;
 }
 
-// Reading: every failure names the file, the JSON path and the reason.
-class Reader {
-public:
-    Reader(const Model& model, std::string file, std::string prefix) : m_model(model), m_file(std::move(file)), m_prefix(std::move(prefix)) {}
+} // namespace
 
-    Error error(const std::string& path, const std::string& reason) const
-    {
-        std::string where = m_prefix;
-        if (!path.empty())
-            where += (where.empty() || path.front() == '[') ? path : "." + path;
-        return Error{m_file, where, reason};
-    }
-
-    std::optional<Error> number(const json& value, const std::string& path, double& out) const
-    {
-        if (!value.is_number())
-            return error(path, "expected a number");
-        out = value.get<double>();
-        if (!std::isfinite(out))
-            return error(path, "must be finite");
-        return std::nullopt;
-    }
-
-    std::optional<Error> vector(const json& value, const std::string& path, Eigen::Vector3d& out) const
-    {
-        if (!value.is_array() || value.size() != 3)
-            return error(path, "expected an array of 3 numbers");
-        for (int i = 0; i < 3; ++i)
-            if (auto e = number(value[i], path + "[" + std::to_string(i) + "]", out[i]))
-                return e;
-        return std::nullopt;
-    }
-
-    std::optional<Error> quat(const json& value, const std::string& path, Eigen::Quaterniond& out) const
-    {
-        if (!value.is_object())
-            return error(path, "expected a quaternion {\"x\", \"y\", \"z\", \"w\"}");
-        double c[4];
-        const char* names[] = {"x", "y", "z", "w"};
-        for (int i = 0; i < 4; ++i) {
-            if (!value.contains(names[i]))
-                return error(path, std::string("missing \"") + names[i] + "\"");
-            if (auto e = number(value[names[i]], path + "." + names[i], c[i]))
-                return e;
-        }
-        out = Eigen::Quaterniond(c[3], c[0], c[1], c[2]);
-        if (out.norm() < 1e-9)
-            return error(path, "quaternion has zero length");
-        out.normalize();
-        return std::nullopt;
-    }
-
-    std::optional<Error> link(const json& value, const std::string& path, int& out) const
-    {
-        if (!value.is_string())
-            return error(path, "expected a link name");
-        out = m_model.findLink(value.get<std::string>());
-        if (out < 0)
-            return error(path, "unknown link '" + value.get<std::string>() + "'");
-        return std::nullopt;
-    }
-
-    std::optional<Error> dof(const json& value, const std::string& path, int& out) const
-    {
-        if (!value.is_string())
-            return error(path, "expected a joint name");
-        const std::string name = value.get<std::string>();
-        out = m_model.findDof(name);
-        if (out < 0)
-            return error(path, m_model.findJoint(name) < 0 ? "unknown joint '" + name + "'" : "joint '" + name + "' is fixed or a mimic: not a degree of freedom");
-        return std::nullopt;
-    }
-
-    // {"joint name": number, ...} into `out`, one value per degree of freedom, those left out at
-    // `fill`: joint values, or weights (`weights`: positive)
-    std::optional<Error> jointNumbers(const json& value, const std::string& path, bool weights, double fill, Eigen::VectorXd& out) const
-    {
-        if (!value.is_object())
-            return error(path, weights ? "expected {\"joint name\": weight, ...}" : "expected {\"joint name\": value, ...}");
-        out = Eigen::VectorXd::Constant(m_model.dofCount(), fill);
-        for (auto it = value.begin(); it != value.end(); ++it) {
-            const std::string at = path + "." + it.key();
-            int d = -1;
-            if (auto e = dof(json(it.key()), at, d))
-                return e;
-            if (auto e = number(it.value(), at, out[d]))
-                return e;
-            if (weights && out[d] <= 0.0)
-                return error(at, "must be positive");
-        }
-        return std::nullopt;
-    }
-
-    std::optional<Error> boolean(const json& object, const char* key, const std::string& path, bool& out) const
-    {
-        if (!object.contains(key))
-            return std::nullopt;
-        if (!object[key].is_boolean())
-            return error(path + "." + key, "expected true or false");
-        out = object[key].get<bool>();
-        return std::nullopt;
-    }
-
-    std::optional<Error> selection(const json& value, const std::string& path, AxisSelection& out) const
-    {
-        if (!value.is_object())
-            return error(path, "expected an axis selection object");
-        Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
-        if (value.contains("frame")) {
-            Eigen::Quaterniond q;
-            if (auto e = quat(value["frame"], path + ".frame", q))
-                return e;
-            frame = q.toRotationMatrix();
-        }
-        auto axisIndex = [&](const char* key, int& index) -> std::optional<Error> {
-            if (!value.contains(key) || !value[key].is_string())
-                return error(path + "." + key, "expected \"x\", \"y\" or \"z\"");
-            const std::string name = value[key].get<std::string>();
-            index = name == "x" ? 0 : name == "y" ? 1 : name == "z" ? 2 : -1;
-            if (index < 0)
-                return error(path + "." + key, "expected \"x\", \"y\" or \"z\", got '" + name + "'");
-            return std::nullopt;
-        };
-        if (value.contains("select") && !value["select"].is_string())
-            return error(path + ".select", "expected \"all\", \"axis\", \"line\", \"plane\" or \"none\"");
-        const std::string select = value.value("select", std::string("all"));
-        int index = 0;
-        if (select == "all") {
-            out = AxisSelection::all(frame);
-        } else if (select == "axis" || select == "plane") {
-            if (auto e = axisIndex(select == "axis" ? "axis" : "normal", index))
-                return e;
-            out = AxisSelection::axis(index, frame);
-        } else if (select == "line") {
-            if (auto e = axisIndex("along", index))
-                return e;
-            out = AxisSelection::line(index, frame);
-        } else if (select == "none") {
-            out = AxisSelection{frame, {false, false, false}};
-        } else {
-            return error(path + ".select", "expected \"all\", \"axis\", \"line\", \"plane\" or \"none\", got '" + select + "'");
-        }
-        return std::nullopt;
-    }
-
-    std::optional<Error> task(const json& value, const std::string& path, Task& out) const;
-    std::optional<Error> options(const json& value, const std::string& path, SolverOptions& out) const;
-    std::optional<Error> selfCollision(const json& value, const std::string& path, SelfCollisionOptions& out) const;
-
-private:
-    const Model& m_model;
-    std::string m_file;
-    std::string m_prefix;
-};
-
-std::optional<Error> Reader::task(const json& value, const std::string& path, Task& out) const
+std::optional<Error> StackReader::task(const json& value, const std::string& path, Task& out) const
 {
     if (!value.is_object())
         return error(path, "expected a task object");
@@ -223,16 +48,13 @@ std::optional<Error> Reader::task(const json& value, const std::string& path, Ta
         out.name = value["name"].get<std::string>();
     }
     if (!value.contains("kind") || !value["kind"].is_string())
-        return error(path + ".kind", "expected one of position, orientation, axis_alignment, pose, center_of_mass, joint_value, posture, loop_closure");
+        return error(path + ".kind", "expected one of " + kindNames());
     const std::string kind = value["kind"].get<std::string>();
-    bool known = false;
-    for (const auto& [name, k] : kKinds)
-        if (kind == name) {
-            out.kind = k;
-            known = true;
-        }
+    const std::optional<TaskKind> known = taskKindNamed(kind);
     if (!known)
         return error(path + ".kind", "unknown task kind '" + kind + "'");
+    out.kind = *known;
+    const TaskKindBehaviour& behaviour = behaviourOf(out.kind);
     if (auto e = boolean(value, "enabled", path, out.enabled))
         return e;
     if (value.contains("level")) {
@@ -240,7 +62,7 @@ std::optional<Error> Reader::task(const json& value, const std::string& path, Ta
         if (!level)
             return error(path + ".level", "expected an integer from 0 to 1000");
         out.level = static_cast<int>(*level);
-        if (out.level < 1 && out.kind != TaskKind::LoopClosure)
+        if (out.level < 1 && !behaviour.solvedFirst)
             return error(path + ".level", "levels start at 1 (loop closures always come first)");
     }
     if (value.contains("weight")) {
@@ -252,9 +74,7 @@ std::optional<Error> Reader::task(const json& value, const std::string& path, Ta
     if (value.contains("base"))
         if (auto e = link(value["base"], path + ".base", out.base))
             return e;
-    const bool needsLink = out.kind == TaskKind::Position || out.kind == TaskKind::Orientation || out.kind == TaskKind::AxisAlignment ||
-                           out.kind == TaskKind::Pose || out.kind == TaskKind::LoopClosure;
-    if (needsLink) {
+    if (behaviour.hasEffectorLink()) {
         if (!value.contains("link"))
             return error(path + ".link", "this kind of task needs a link");
         if (auto e = link(value["link"], path + ".link", out.link))
@@ -301,101 +121,12 @@ std::optional<Error> Reader::task(const json& value, const std::string& path, Ta
     }
 
     const json target = value.contains("target") ? value["target"] : json::object();
-    const std::string targetPath = path + ".target";
     if (!target.is_object())
-        return error(targetPath, "expected an object");
-    auto need = [&](const char* key) -> std::optional<Error> {
-        if (!target.contains(key))
-            return error(targetPath + "." + key, "missing");
-        return std::nullopt;
-    };
-    switch (out.kind) {
-    case TaskKind::Position:
-    case TaskKind::CenterOfMass:
-        if (auto e = need("position"))
-            return e;
-        if (auto e = vector(target["position"], targetPath + ".position", out.targetPosition))
-            return e;
-        break;
-    case TaskKind::Orientation:
-        if (auto e = need("orientation"))
-            return e;
-        if (auto e = quat(target["orientation"], targetPath + ".orientation", out.targetOrientation))
-            return e;
-        break;
-    case TaskKind::Pose:
-        if (auto e = need("position"))
-            return e;
-        if (auto e = vector(target["position"], targetPath + ".position", out.targetPosition))
-            return e;
-        if (auto e = need("orientation"))
-            return e;
-        if (auto e = quat(target["orientation"], targetPath + ".orientation", out.targetOrientation))
-            return e;
-        break;
-    case TaskKind::AxisAlignment:
-        if (auto e = need("direction"))
-            return e;
-        if (auto e = vector(target["direction"], targetPath + ".direction", out.targetDirection))
-            return e;
-        if (out.targetDirection.norm() < 1e-9)
-            return error(targetPath + ".direction", "must not be zero");
-        out.targetDirection.normalize();
-        break;
-    case TaskKind::JointValue:
-        if (!value.contains("joint"))
-            return error(path + ".joint", "a joint value task needs a joint");
-        if (auto e = dof(value["joint"], path + ".joint", out.dof))
-            return e;
-        if (auto e = need("value"))
-            return e;
-        if (auto e = number(target["value"], targetPath + ".value", out.targetValue))
-            return e;
-        break;
-    case TaskKind::Posture: {
-        out.restPose = Eigen::VectorXd::Zero(m_model.dofCount());
-        if (target.contains("rest"))
-            if (auto e = jointNumbers(target["rest"], targetPath + ".rest", false, 0.0, out.restPose))
-                return e;
-        // how firmly the rest pose holds each joint (relative, > 0); joints left out: 1
-        if (value.contains("rest_weights"))
-            if (auto e = jointNumbers(value["rest_weights"], path + ".rest_weights", true, 1.0, out.restWeights))
-                return e;
-        break;
-    }
-    case TaskKind::LoopClosure:
-        if (!value.contains("other_link"))
-            return error(path + ".other_link", "a loop closure needs the other link");
-        if (auto e = link(value["other_link"], path + ".other_link", out.otherLink))
-            return e;
-        out.base = out.link;
-        out.level = 0;
-        if (value.contains("offset")) {
-            const json& offset = value["offset"];
-            if (!offset.is_object())
-                return error(path + ".offset", "expected {\"position\": [...], \"orientation\": {...}}");
-            Eigen::Vector3d position = Eigen::Vector3d::Zero();
-            Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
-            if (offset.contains("position"))
-                if (auto e = vector(offset["position"], path + ".offset.position", position))
-                    return e;
-            if (offset.contains("orientation"))
-                if (auto e = quat(offset["orientation"], path + ".offset.orientation", orientation))
-                    return e;
-            out.closureOffset = Eigen::Isometry3d::Identity();
-            out.closureOffset.linear() = orientation.toRotationMatrix();
-            out.closureOffset.translation() = position;
-        }
-        if (auto e = boolean(value, "close_position", path, out.closePosition))
-            return e;
-        if (auto e = boolean(value, "close_orientation", path, out.closeOrientation))
-            return e;
-        break;
-    }
-    return std::nullopt;
+        return error(path + ".target", "expected an object");
+    return behaviour.readJson(*this, value, target, path, out);
 }
 
-std::optional<Error> Reader::selfCollision(const json& value, const std::string& path, SelfCollisionOptions& out) const
+std::optional<Error> StackReader::selfCollision(const json& value, const std::string& path, SelfCollisionOptions& out) const
 {
     if (!value.is_object())
         return error(path, "expected {\"avoid\": true, \"margin_m\": m, \"influence_m\": m}");
@@ -417,7 +148,7 @@ std::optional<Error> Reader::selfCollision(const json& value, const std::string&
     return std::nullopt;
 }
 
-std::optional<Error> Reader::options(const json& value, const std::string& path, SolverOptions& out) const
+std::optional<Error> StackReader::options(const json& value, const std::string& path, SolverOptions& out) const
 {
     if (!value.is_object())
         return error(path, "expected an object");
@@ -488,89 +219,25 @@ std::optional<Error> Reader::options(const json& value, const std::string& path,
     return std::nullopt;
 }
 
-} // namespace
-
 nlohmann::json stackToJson(const Model& model, const StackDocument& document)
 {
     json tasks = json::array();
-    auto linkName = [&](int link) { return model.links[link].name; };
     auto dofName = [&](int d) { return model.joints[model.dofJoints[d]].name; };
     for (const Task& task : document.stack.tasks) {
-        json out{{"id", task.id}, {"kind", std::string(toString(task.kind))}};
+        const TaskKindBehaviour& behaviour = behaviourOf(task.kind);
+        json out{{"id", task.id}, {"kind", std::string(behaviour.name)}};
         if (!task.name.empty())
             out["name"] = task.name;
         if (!task.enabled)
             out["enabled"] = false;
-        if (task.kind != TaskKind::LoopClosure)
+        if (!behaviour.solvedFirst)
             out["level"] = task.level;
         if (task.weight != 1.0)
             out["weight"] = task.weight;
-        if (task.kind != TaskKind::LoopClosure && task.kind != TaskKind::JointValue && task.kind != TaskKind::Posture)
-            out["base"] = linkName(task.base);
+        if (behaviour.seenFromBase())
+            out["base"] = model.links[task.base].name;
         json target = json::object();
-        switch (task.kind) {
-        case TaskKind::Position:
-            out["link"] = linkName(task.link);
-            out["point"] = vector3(task.pointInLink);
-            out["axes"] = selectionToJson(task.linearAxes);
-            target["position"] = vector3(task.targetPosition);
-            break;
-        case TaskKind::Orientation:
-            out["link"] = linkName(task.link);
-            out["angular_axes"] = selectionToJson(task.angularAxes);
-            target["orientation"] = quaternion(task.targetOrientation);
-            break;
-        case TaskKind::AxisAlignment:
-            out["link"] = linkName(task.link);
-            out["axis"] = vector3(task.axisInLink);
-            target["direction"] = vector3(task.targetDirection);
-            break;
-        case TaskKind::Pose:
-            out["link"] = linkName(task.link);
-            out["point"] = vector3(task.pointInLink);
-            out["axes"] = selectionToJson(task.linearAxes);
-            out["angular_axes"] = selectionToJson(task.angularAxes);
-            target["position"] = vector3(task.targetPosition);
-            target["orientation"] = quaternion(task.targetOrientation);
-            break;
-        case TaskKind::CenterOfMass:
-            out["axes"] = selectionToJson(task.linearAxes);
-            target["position"] = vector3(task.targetPosition);
-            if (!task.region.empty()) {
-                json region = json::array();
-                for (const Eigen::Vector2d& corner : task.region)
-                    region.push_back({corner.x(), corner.y()});
-                out["region_m"] = region;
-            }
-            break;
-        case TaskKind::JointValue:
-            out["joint"] = dofName(task.dof);
-            target["value"] = task.targetValue;
-            break;
-        case TaskKind::Posture: {
-            json rest = json::object();
-            for (int d = 0; d < model.dofCount() && d < task.restPose.size(); ++d)
-                rest[dofName(d)] = task.restPose[d];
-            target["rest"] = rest;
-            if (task.restWeights.size() == model.dofCount()) {
-                json weights = json::object();
-                for (int d = 0; d < model.dofCount(); ++d)
-                    weights[dofName(d)] = task.restWeights[d];
-                out["rest_weights"] = weights;
-            }
-            break;
-        }
-        case TaskKind::LoopClosure:
-            out["link"] = linkName(task.link);
-            out["other_link"] = linkName(task.otherLink);
-            out["offset"] = {{"position", vector3(task.closureOffset.translation())},
-                             {"orientation", quaternion(Eigen::Quaterniond(task.closureOffset.linear()))}};
-            out["close_position"] = task.closePosition;
-            out["close_orientation"] = task.closeOrientation;
-            out["axes"] = selectionToJson(task.linearAxes);
-            out["angular_axes"] = selectionToJson(task.angularAxes);
-            break;
-        }
+        behaviour.writeJson(model, task, out, target);
         if (!target.empty())
             out["target"] = target;
         tasks.push_back(out);
@@ -622,7 +289,7 @@ nlohmann::json stackToJson(const Model& model, const StackDocument& document)
 
 Result<StackDocument> stackFromJson(const Model& model, const nlohmann::json& json, const std::string& file, const std::string& jsonPath)
 {
-    const Reader reader(model, file, jsonPath);
+    const StackReader reader(model, file, jsonPath);
     if (!json.is_object())
         return reader.error("", "expected an object with \"tasks\" and \"solver\"");
     StackDocument document;

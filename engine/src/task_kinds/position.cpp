@@ -1,0 +1,70 @@
+// Position: a point on a link, at a target point of the base link's frame (m), along the
+// selected axes.
+
+#include "support.hpp"
+
+namespace marionette::kinds {
+
+namespace {
+
+class PositionKind final : public TaskKindBehaviour {
+public:
+    PositionKind() : TaskKindBehaviour(TaskKind::Position, "position", "position", TaskSubject::Link, ErrorUnit::Length, TargetPosition) {}
+
+    int dimension(const Model&, const Task& task) const override { return task.linearAxes.count(); }
+
+    void error(const Model&, const KinematicsData& data, const Task& task, Eigen::Ref<Eigen::VectorXd> error, double*) const override
+    {
+        const Eigen::Vector3d current = inBase(data, task.base, task.link) * task.pointInLink;
+        selectVector(task.linearAxes, task.targetPosition - current, error, 0);
+    }
+
+    void jacobian(const Model& model, const KinematicsData& data, const Task& task, Eigen::Ref<Eigen::MatrixXd> jacobian) const override
+    {
+        auto top = scratch(model.dofCount()).topRows<3>();
+        pointJacobian(model, data, task.base, task.link, task.pointInLink, top);
+        selectJacobian(task.linearAxes, top, jacobian, 0);
+    }
+
+    std::optional<std::string> validate(const Model& model, const Task& task) const override { return validateOnLink(model, task); }
+
+    std::optional<Error> readJson(const StackReader& reader, const nlohmann::json&, const nlohmann::json& target, const std::string& path,
+                                  Task& out) const override
+    {
+        const std::string targetPath = path + ".target";
+        if (auto e = reader.need(target, targetPath, "position"))
+            return e;
+        return reader.vector(target["position"], targetPath + ".position", out.targetPosition);
+    }
+
+    void writeJson(const Model& model, const Task& task, nlohmann::json& out, nlohmann::json& target) const override
+    {
+        out["link"] = model.links[task.link].name;
+        out["point"] = stack_format::vector3(task.pointInLink);
+        out["axes"] = stack_format::selectionToJson(task.linearAxes);
+        target["position"] = stack_format::vector3(task.targetPosition);
+    }
+
+    void currentTarget(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, const Task& task,
+                       TaskTarget& target) const override
+    {
+        linkTarget(model, data, task, target);
+    }
+
+    void followConfiguration(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, Task& task) const override
+    {
+        followLink(model, data, task);
+    }
+
+    void blendTarget(const TargetBlend& blend, const Task&, Task& task) const override { task.targetPosition = blendPosition(blend); }
+};
+
+} // namespace
+
+const TaskKindBehaviour& positionKind()
+{
+    static const PositionKind kind;
+    return kind;
+}
+
+} // namespace marionette::kinds
