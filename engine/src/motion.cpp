@@ -3,6 +3,7 @@
 #include "marionette/motion.hpp"
 
 #include "marionette/kinematics.hpp"
+#include "marionette/task_kind.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -67,7 +68,7 @@ void applyTarget(const TaskTarget& target, Task& task)
     task.targetOrientation = target.orientation;
     task.targetDirection = target.direction;
     task.targetValue = target.value;
-    if (task.kind == TaskKind::Posture)
+    if (behaviourOf(task.kind).targetParts & TargetRestPose)
         task.restPose = target.restPose;
 }
 
@@ -256,6 +257,38 @@ const TaskTarget& keyTarget(const Clip& clip, int k, const std::string& taskId, 
     return fallback;
 }
 
+// A task's key target between the keys of one segment, interpolated as the joint values are.
+class KeyBlend final : public TargetBlend {
+public:
+    KeyBlend(const Clip& clip, const SegmentPosition& where, int a, int b, double s, const std::string& taskId, TaskTarget fallback)
+        : m_clip(clip), m_where(where), m_s(s), m_taskId(taskId), m_fallback(std::move(fallback)),
+          m_from(keyTarget(clip, a, taskId, m_fallback)), m_to(keyTarget(clip, b, taskId, m_fallback))
+    {
+    }
+
+    bool holding() const override { return m_where.from == m_where.to || m_where.tau == 0.0; }
+    const TaskTarget& from() const override { return m_from; }
+    const TaskTarget& to() const override { return m_to; }
+    double s() const override { return m_s; }
+
+    Eigen::VectorXd vector(Eigen::VectorXd (*member)(const TaskTarget&)) const override
+    {
+        Eigen::VectorXd p;
+        interpolate(
+            m_clip, m_where, [&](int k) -> Eigen::VectorXd { return member(keyTarget(m_clip, k, m_taskId, m_fallback)); }, p, nullptr, nullptr);
+        return p;
+    }
+
+private:
+    const Clip& m_clip;
+    const SegmentPosition& m_where;
+    double m_s;
+    const std::string& m_taskId;
+    const TaskTarget m_fallback; // the stack's own target, for keys without one
+    const TaskTarget& m_from;
+    const TaskTarget& m_to;
+};
+
 } // namespace
 
 void applyKeyframes(const Clip& clip, double time, const TaskStack& reference, TaskStack& stack)
@@ -268,51 +301,15 @@ void applyKeyframes(const Clip& clip, double time, const TaskStack& reference, T
     const int b = keyIndex(clip, where.to);
     const Keyframe& from = clip.keyframes[a];
     const Profile shape = profile(from.interpolation, where.tau);
-    Eigen::VectorXd p;
     for (std::size_t i = 0; i < reference.tasks.size(); ++i) {
         const Task& base = reference.tasks[i];
+        const TaskKindBehaviour& behaviour = behaviourOf(base.kind);
         Task& task = stack.tasks[i];
-        task.enabled = base.kind == TaskKind::LoopClosure ? base.enabled : from.isActive(base.id);
-        if (base.kind == TaskKind::LoopClosure)
+        task.enabled = behaviour.keyable() ? from.isActive(base.id) : base.enabled;
+        if (!behaviour.keyable())
             continue;
-        const TaskTarget fallback = targetOf(base);
-        const TaskTarget& ta = keyTarget(clip, a, base.id, fallback);
-        const TaskTarget& tb = keyTarget(clip, b, base.id, fallback);
-        const bool holding = where.from == where.to || where.tau == 0.0;
-        auto vectorAt = [&](auto member) {
-            interpolate(
-                clip, where, [&](int k) -> Eigen::VectorXd { return member(keyTarget(clip, k, base.id, fallback)); }, p, nullptr, nullptr);
-            return p;
-        };
-        switch (base.kind) {
-        case TaskKind::Position:
-        case TaskKind::CenterOfMass:
-            task.targetPosition = holding ? ta.position : Eigen::Vector3d(vectorAt([](const TaskTarget& t) { return Eigen::VectorXd(t.position); }));
-            break;
-        case TaskKind::Pose:
-            task.targetPosition = holding ? ta.position : Eigen::Vector3d(vectorAt([](const TaskTarget& t) { return Eigen::VectorXd(t.position); }));
-            task.targetOrientation = holding ? ta.orientation : ta.orientation.slerp(shape.s, tb.orientation);
-            break;
-        case TaskKind::Orientation:
-            task.targetOrientation = holding ? ta.orientation : ta.orientation.slerp(shape.s, tb.orientation);
-            break;
-        case TaskKind::AxisAlignment:
-            if (holding) {
-                task.targetDirection = ta.direction;
-            } else {
-                const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(ta.direction, tb.direction);
-                task.targetDirection = Eigen::Quaterniond::Identity().slerp(shape.s, turn) * ta.direction;
-            }
-            break;
-        case TaskKind::JointValue:
-            task.targetValue = holding ? ta.value : vectorAt([](const TaskTarget& t) { return Eigen::VectorXd::Constant(1, t.value); })[0];
-            break;
-        case TaskKind::Posture:
-            if (ta.restPose.size() == base.restPose.size() && tb.restPose.size() == base.restPose.size())
-                task.restPose = holding ? ta.restPose : vectorAt([](const TaskTarget& t) { return t.restPose; });
-            break;
-        case TaskKind::LoopClosure: break;
-        }
+        const KeyBlend blend(clip, where, a, b, shape.s, base.id, targetOf(base));
+        behaviour.blendTarget(blend, base, task);
     }
 }
 
@@ -322,23 +319,11 @@ std::map<std::string, TaskTarget> targetsAt(const Model& model, const TaskStack&
     forwardKinematics(model, data, q);
     std::map<std::string, TaskTarget> targets;
     for (const Task& task : stack.tasks) {
+        const TaskKindBehaviour& behaviour = behaviourOf(task.kind);
+        if (!behaviour.keyable())
+            continue;
         TaskTarget target = targetOf(task);
-        switch (task.kind) {
-        case TaskKind::Position:
-        case TaskKind::Pose:
-        case TaskKind::Orientation:
-        case TaskKind::AxisAlignment: {
-            const Eigen::Isometry3d linkInBase = relativeTransform(model, data, task.base, task.link);
-            target.position = linkInBase * task.pointInLink;
-            target.orientation = Eigen::Quaterniond(linkInBase.rotation());
-            target.direction = linkInBase.rotation() * task.axisInLink;
-            break;
-        }
-        case TaskKind::CenterOfMass: target.position = centerOfMass(model, data, task.base); break;
-        case TaskKind::JointValue: target.value = task.dof >= 0 ? q[task.dof] : task.targetValue; break;
-        case TaskKind::Posture: break;
-        case TaskKind::LoopClosure: continue;
-        }
+        behaviour.currentTarget(model, data, q, task, target);
         targets[task.id] = target;
     }
     return targets;

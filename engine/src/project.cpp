@@ -7,6 +7,7 @@
 #include "marionette/atomic_file.hpp"
 #include "marionette/input.hpp"
 #include "marionette/sha256.hpp"
+#include "marionette/task_kind.hpp"
 #include "marionette/urdf.hpp"
 
 #include <algorithm>
@@ -357,42 +358,40 @@ TaskTarget readTarget(const Model& model, const Task& task, const json& value, c
     objectAt(value, path);
     TaskTarget target = targetOf(task);
     auto need = [&](const char* key) -> const json& { return member(value, key, path); };
-    switch (task.kind) {
-    case TaskKind::Position:
-    case TaskKind::CenterOfMass: target.position = vector3At(need("position_m"), child(path, "position_m")); break;
-    case TaskKind::Orientation: target.orientation = quaternionAt(need("orientation_wxyz"), child(path, "orientation_wxyz")); break;
-    case TaskKind::Pose:
+    // the members the kind's target holds, in the order a missing one is reported
+    const TaskKindBehaviour& behaviour = behaviourOf(task.kind);
+    if (!behaviour.keyable())
+        fail(path, "a " + std::string(behaviour.humanName) + " has no keyframe target");
+    const unsigned parts = behaviour.targetParts;
+    if (parts & TargetPosition)
         target.position = vector3At(need("position_m"), child(path, "position_m"));
+    if (parts & TargetOrientation)
         target.orientation = quaternionAt(need("orientation_wxyz"), child(path, "orientation_wxyz"));
-        break;
-    case TaskKind::AxisAlignment: target.direction = unitAt(need("direction"), child(path, "direction")); break;
-    case TaskKind::JointValue: target.value = numberAt(need("value"), child(path, "value")); break;
-    case TaskKind::Posture:
+    if (parts & TargetDirection)
+        target.direction = unitAt(need("direction"), child(path, "direction"));
+    if (parts & TargetValue)
+        target.value = numberAt(need("value"), child(path, "value"));
+    if (parts & TargetRestPose)
         target.restPose = jointValuesAt(model, need("rest_pose"), child(path, "rest_pose"),
                                         task.restPose.size() == model.dofCount() ? task.restPose : Eigen::VectorXd(Eigen::VectorXd::Zero(model.dofCount())),
                                         &warnings, file);
-        break;
-    case TaskKind::LoopClosure: fail(path, "a loop closure has no keyframe target");
-    }
     return target;
 }
 
 json targetToJson(const Model& model, const Task& task, const TaskTarget& target)
 {
     json value = json::object();
-    switch (task.kind) {
-    case TaskKind::Position:
-    case TaskKind::CenterOfMass: value["position_m"] = toJson(target.position); break;
-    case TaskKind::Orientation: value["orientation_wxyz"] = toJson(target.orientation); break;
-    case TaskKind::Pose:
+    const unsigned parts = behaviourOf(task.kind).targetParts;
+    if (parts & TargetPosition)
         value["position_m"] = toJson(target.position);
+    if (parts & TargetOrientation)
         value["orientation_wxyz"] = toJson(target.orientation);
-        break;
-    case TaskKind::AxisAlignment: value["direction"] = toJson(target.direction); break;
-    case TaskKind::JointValue: value["value"] = target.value; break;
-    case TaskKind::Posture: value["rest_pose"] = jointValuesToJson(model, target.restPose); break;
-    case TaskKind::LoopClosure: break;
-    }
+    if (parts & TargetDirection)
+        value["direction"] = toJson(target.direction);
+    if (parts & TargetValue)
+        value["value"] = target.value;
+    if (parts & TargetRestPose)
+        value["rest_pose"] = jointValuesToJson(model, target.restPose);
     return value;
 }
 

@@ -7,6 +7,7 @@
 #include "marionette/roles.hpp"
 #include "marionette/setup.hpp"
 #include "marionette/solver.hpp"
+#include "marionette/task_kind.hpp"
 #include "marionette/trajectory_io.hpp"
 
 #include <algorithm>
@@ -128,11 +129,12 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
         Task mapped = task;
         mapped.base = 0; // joint tasks: no link of the source robot
         mapped.link = -1;
-        switch (task.kind) {
-        case TaskKind::LoopClosure:
+        const TaskKindBehaviour& behaviour = behaviourOf(task.kind);
+        switch (behaviour.subject) {
+        case TaskSubject::LinkPair:
             report.dropped.push_back("task '" + task.id + "': a loop of the source robot (the target closes its own)");
             continue;
-        case TaskKind::Posture: {
+        case TaskSubject::AllJoints: {
             mapped.restPose = targetZero;
             int copied = 0;
             for (int d = 0; d < sourceModel.dofCount(); ++d)
@@ -145,7 +147,7 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                                                    (copied ? " with " + std::to_string(copied) + " joint(s) of the same name" : std::string()));
             break;
         }
-        case TaskKind::JointValue: {
+        case TaskSubject::Joint: {
             const std::string joint = sourceModel.joints[sourceModel.dofJoints[task.dof]].name;
             mapped.dof = target.findDof(joint);
             if (mapped.dof < 0) {
@@ -155,17 +157,19 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
             report.tasks.emplace_back(task.id, "joint " + joint);
             break;
         }
-        default: {
+        case TaskSubject::Link:
+        case TaskSubject::CenterOfMass: {
+            const bool onLink = behaviour.subject == TaskSubject::Link;
             mapped.base = mapLink(task.base);
-            mapped.link = task.kind == TaskKind::CenterOfMass ? -1 : mapLink(task.link);
-            if (mapped.base < 0 || (task.kind != TaskKind::CenterOfMass && mapped.link < 0)) {
+            mapped.link = onLink ? mapLink(task.link) : -1;
+            if (mapped.base < 0 || (onLink && mapped.link < 0)) {
                 const int missing = mapped.base < 0 ? task.base : task.link;
                 report.dropped.push_back("task '" + task.id + "': link '" + sourceModel.links[missing].name + "' has no counterpart on the target robot");
                 continue;
             }
             mapped.pointInLink = scaleOf(task) * task.pointInLink;
-            std::string what = std::string(toString(task.kind)) + " ";
-            if (task.kind != TaskKind::CenterOfMass)
+            std::string what = std::string(behaviour.name) + " ";
+            if (onLink)
                 what += target.links[mapped.link].name + " ";
             const bool hand = std::find(mapLink.hands.begin(), mapLink.hands.end(), task.link) != mapLink.hands.end();
             what += "from " + target.links[mapped.base].name + ", scaled by " + (hand ? "arm reach" : "leg length");
@@ -217,35 +221,29 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
         if (s0 == sourceRest.end() || t0 == targetRest.end())
             return to;
         const double scale = scaleOf(sourceTask);
-        switch (sourceTask.kind) {
-        case TaskKind::Pose:
-        case TaskKind::Orientation: {
+        // each member the kind's target holds, carried as what it is: a turn, a point on a link or
+        // the centre of mass, a direction, a joint value
+        const TaskKindBehaviour& behaviour = behaviourOf(sourceTask.kind);
+        const unsigned parts = behaviour.targetParts;
+        if (parts & TargetOrientation) {
             const Eigen::Quaterniond turn = from.orientation * s0->second.orientation.conjugate();
             to.orientation = (turn * t0->second.orientation).normalized();
-            if (sourceTask.kind == TaskKind::Orientation)
-                break;
-            [[fallthrough]];
         }
-        case TaskKind::Position:
-            if (const auto carried = fromShoulder(sourceTask, mappedTask, from.position))
-                to.position = *carried;
-            else
-                to.position = t0->second.position + scale * (from.position - s0->second.position);
-            break;
-        case TaskKind::CenterOfMass: {
+        if ((parts & TargetPosition) && behaviour.subject == TaskSubject::CenterOfMass) {
             to.position = t0->second.position + scale * (from.position - s0->second.position);
             const auto [sourceSpacing, targetSpacing] = spacing(sourceTask);
             if (std::abs(sourceSpacing) > 1e-3 && std::abs(targetSpacing) > 1e-3) // the same fraction of the way to the other foot
                 to.position.y() = t0->second.position.y() + (from.position.y() - s0->second.position.y()) * targetSpacing / sourceSpacing;
-            break;
+        } else if (parts & TargetPosition) {
+            if (const auto carried = fromShoulder(sourceTask, mappedTask, from.position))
+                to.position = *carried;
+            else
+                to.position = t0->second.position + scale * (from.position - s0->second.position);
         }
-        case TaskKind::AxisAlignment:
+        if (parts & TargetDirection)
             to.direction = Eigen::Quaterniond::FromTwoVectors(s0->second.direction, from.direction) * t0->second.direction;
-            break;
-        case TaskKind::JointValue: to.value = from.value; break;
-        case TaskKind::Posture:
-        case TaskKind::LoopClosure: break;
-        }
+        if (parts & TargetValue)
+            to.value = from.value;
         return to;
     };
     for (std::size_t t = 0; t < stack.tasks.size(); ++t)
