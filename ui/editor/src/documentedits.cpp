@@ -4,6 +4,7 @@
 #include "documentinternal.hpp"
 
 #include <marionette/bake.hpp>
+#include <marionette/task_kind.hpp>
 
 #include <QCoreApplication>
 #include <QUndoCommand>
@@ -205,8 +206,7 @@ void Document::setAnchor(int link)
     const Eigen::Isometry3d oldInNew = relativeTransform(*m_model, m_kinematics, link, oldAnchor);
     editTasks(next, [&](TaskStack& stack) {
         for (Task& task : stack.tasks) {
-            if (task.base == oldAnchor && task.kind != TaskKind::LoopClosure && task.kind != TaskKind::JointValue &&
-                task.kind != TaskKind::Posture) {
+            if (task.base == oldAnchor && behaviourOf(task.kind).seenFromBase()) {
                 task.base = link;
                 reexpressTarget(task, oldInNew);
             }

@@ -7,6 +7,7 @@
 #include "documentinternal.hpp"
 
 #include <marionette/bake.hpp>
+#include <marionette/task_kind.hpp>
 
 #include <QUndoCommand>
 
@@ -52,27 +53,6 @@ bool jointMovesLink(const Model& model, int joint, int link)
     return false;
 }
 
-// The target of a task on a link (position, orientation, pose, axis alignment) set to where the
-// kinematics in `data` put the link (base link frame); other tasks are left as they are.
-void followLink(const Model& model, const KinematicsData& data, Task& task)
-{
-    switch (task.kind) {
-    case TaskKind::Position:
-    case TaskKind::Orientation:
-    case TaskKind::Pose: {
-        const Eigen::Isometry3d placement = relativeTransform(model, data, task.base, task.link);
-        task.targetPosition = placement * task.pointInLink;
-        task.targetOrientation = Eigen::Quaterniond(placement.linear());
-        break;
-    }
-    case TaskKind::AxisAlignment:
-        task.targetDirection = relativeTransform(model, data, task.base, task.link).linear() * task.axisInLink;
-        break;
-    default:
-        break;
-    }
-}
-
 // The targets of the tasks below level 1 whose link `joint` moves and whose base it does not,
 // set to where q puts their links (base link frame).
 void carryTargets(const Model& model, int joint, const Eigen::VectorXd& q, TaskStack& shown)
@@ -80,7 +60,8 @@ void carryTargets(const Model& model, int joint, const Eigen::VectorXd& q, TaskS
     KinematicsData data(model);
     bool computed = false;
     for (Task& task : shown.tasks) {
-        if (task.link < 0 || task.level <= 1 || task.kind == TaskKind::LoopClosure)
+        const TaskKindBehaviour& behaviour = behaviourOf(task.kind);
+        if (behaviour.subject != TaskSubject::Link || task.link < 0 || task.level <= 1)
             continue;
         if (!jointMovesLink(model, joint, task.link) || jointMovesLink(model, joint, task.base))
             continue;
@@ -88,7 +69,7 @@ void carryTargets(const Model& model, int joint, const Eigen::VectorXd& q, TaskS
             forwardKinematics(model, data, q);
             computed = true;
         }
-        followLink(model, data, task);
+        behaviour.followConfiguration(model, data, q, task);
     }
 }
 
@@ -532,20 +513,10 @@ void Document::setPose(const Eigen::VectorXd& q, const QString& text)
     forwardKinematics(*m_model, data, after.q);
     after.lastSolve.reset();
     for (Task& task : after.shown.tasks) {
-        if (task.link < 0 && task.kind != TaskKind::CenterOfMass && task.kind != TaskKind::JointValue)
+        const TaskKindBehaviour& behaviour = behaviourOf(task.kind);
+        if (behaviour.hasEffectorLink() && task.link < 0)
             continue;
-        switch (task.kind) {
-        case TaskKind::CenterOfMass:
-            task.targetPosition = centerOfMass(*m_model, data, task.base);
-            break;
-        case TaskKind::JointValue:
-            if (task.dof >= 0)
-                task.targetValue = after.q[task.dof];
-            break;
-        default:
-            followLink(*m_model, data, task);
-            break;
-        }
+        behaviour.followConfiguration(*m_model, data, after.q, task);
     }
     placePoseEdit(before, after);
     pushPoseEdit(text, std::move(before), std::move(after));

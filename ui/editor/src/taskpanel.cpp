@@ -4,6 +4,8 @@
 #include "marionette/editor/document.hpp"
 #include "marionette/editor/wording.hpp"
 
+#include <marionette/task_kind.hpp>
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -396,13 +398,13 @@ TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent), m_tree(new TaskTree(thi
     add->setPopupMode(QToolButton::InstantPopup);
     auto* menu = new QMenu(add);
     m_addMenu = menu;
-    const std::vector<std::pair<QString, TaskKind>> kinds = {
-        {tr("Position"), TaskKind::Position},       {tr("Orientation"), TaskKind::Orientation},
-        {tr("Pose"), TaskKind::Pose},               {tr("Axis alignment"), TaskKind::AxisAlignment},
-        {tr("Centre of mass"), TaskKind::CenterOfMass}, {tr("Joint value"), TaskKind::JointValue},
-        {tr("Rest pose"), TaskKind::Posture},       {tr("Loop closure"), TaskKind::LoopClosure}};
-    for (const auto& [label, kind] : kinds) {
+    // the tasks on a link first, the pose after the position and orientation it combines
+    const TaskKind kinds[] = {TaskKind::Position,     TaskKind::Orientation, TaskKind::Pose,    TaskKind::AxisAlignment,
+                              TaskKind::CenterOfMass, TaskKind::JointValue,  TaskKind::Posture, TaskKind::LoopClosure};
+    for (const TaskKind kind : kinds) {
         const int value = static_cast<int>(kind);
+        QString label = taskKindName(kind);
+        label[0] = label[0].toUpper();
         menu->addAction(label, this, [this, value] { addTask(value); });
     }
     add->setMenu(menu);
@@ -448,16 +450,15 @@ void TaskPanel::addTask(int kindValue, bool interactive)
     task.targetOrientation = Eigen::Quaterniond(placement.linear());
     task.targetDirection = placement.linear() * task.axisInLink;
     const QString linkName = QString::fromStdString(model.links[link].name);
-    switch (kind) {
-    case TaskKind::Position:
-    case TaskKind::Orientation:
-    case TaskKind::Pose:
-    case TaskKind::AxisAlignment:
+    // what a new task of the kind starts as depends on what it moves
+    const TaskSubject subject = behaviourOf(kind).subject;
+    switch (subject) {
+    case TaskSubject::Link:
         task.level = 3;
         task.id = std::string(toString(kind)) + "_" + model.links[link].name;
         task.name = QStringLiteral("%1 %2").arg(taskKindName(kind), linkName).toStdString();
         break;
-    case TaskKind::CenterOfMass:
+    case TaskSubject::CenterOfMass:
         task.level = 2;
         task.link = -1;
         task.id = "center_of_mass";
@@ -467,7 +468,7 @@ void TaskPanel::addTask(int kindValue, bool interactive)
         task.linearAxes.axes = {true, true, false};
         task.targetPosition = centerOfMass(model, kinematics, anchor);
         break;
-    case TaskKind::JointValue: {
+    case TaskSubject::Joint: {
         int dof = 0;
         if (interactive) {
             QStringList names;
@@ -487,7 +488,7 @@ void TaskPanel::addTask(int kindValue, bool interactive)
         task.name = "joint " + model.joints[model.dofJoints[dof]].name;
         break;
     }
-    case TaskKind::Posture:
+    case TaskSubject::AllJoints:
         task.link = -1;
         task.level = 9;
         task.weight = 0.1;
@@ -495,7 +496,7 @@ void TaskPanel::addTask(int kindValue, bool interactive)
         task.id = "rest_pose";
         task.name = "rest pose";
         break;
-    case TaskKind::LoopClosure: {
+    case TaskSubject::LinkPair: {
         int other = 0;
         if (interactive) {
             QStringList names;

@@ -1,6 +1,8 @@
 // The words for the solver's statuses, the feasibility check's violations and the task kinds.
 #include "marionette/editor/wording.hpp"
 
+#include <marionette/task_kind.hpp>
+
 #include <QObject>
 
 #include <cmath>
@@ -46,43 +48,32 @@ bool isPrismatic(const Model& model, int dof)
 
 QString taskKindName(TaskKind kind)
 {
-    switch (kind) {
-    case TaskKind::Position: return tr("position");
-    case TaskKind::Orientation: return tr("orientation");
-    case TaskKind::AxisAlignment: return tr("axis alignment");
-    case TaskKind::Pose: return tr("pose");
-    case TaskKind::CenterOfMass: return tr("centre of mass");
-    case TaskKind::JointValue: return tr("joint value");
-    case TaskKind::Posture: return tr("rest pose");
-    case TaskKind::LoopClosure: return tr("loop closure");
-    }
-    return {};
+    const std::string_view name = behaviourOf(kind).humanName;
+    return QString::fromUtf8(name.data(), qsizetype(name.size()));
 }
 
 QString taskSubject(const Task& task, const Model& model)
 {
-    switch (task.kind) {
-    case TaskKind::CenterOfMass: return tr("the centre of mass");
-    case TaskKind::Posture: return tr("the rest pose");
-    case TaskKind::JointValue:
+    const TaskSubject subject = behaviourOf(task.kind).subject;
+    switch (subject) {
+    case TaskSubject::CenterOfMass: return tr("the centre of mass");
+    case TaskSubject::AllJoints: return tr("the rest pose");
+    case TaskSubject::Joint:
         return task.dof >= 0 && task.dof < model.dofCount() ? fromStd(model.joints[model.dofJoints[task.dof]].name) : fromStd(task.id);
-    case TaskKind::LoopClosure: return tr("the loop %1").arg(fromStd(task.name.empty() ? task.id : task.name));
-    default:
-        return task.link >= 0 && task.link < model.linkCount() ? fromStd(model.links[task.link].name) : fromStd(task.id);
+    case TaskSubject::LinkPair: return tr("the loop %1").arg(fromStd(task.name.empty() ? task.id : task.name));
+    case TaskSubject::Link: break;
     }
+    return task.link >= 0 && task.link < model.linkCount() ? fromStd(model.links[task.link].name) : fromStd(task.id);
 }
 
 QString residualText(const Task& task, const Model& model, double residual)
 {
-    switch (task.kind) {
-    case TaskKind::Position:
-    case TaskKind::CenterOfMass: return length(residual);
-    case TaskKind::Orientation:
-    case TaskKind::AxisAlignment: return angle(residual);
-    case TaskKind::JointValue: return isPrismatic(model, task.dof) ? length(residual) : angle(residual);
-    case TaskKind::Pose:
-    case TaskKind::Posture:
-    case TaskKind::LoopClosure: return tr("%1 (m and rad)").arg(number(residual));
+    const ErrorUnit unit = behaviourOf(task.kind).errorUnit;
+    switch (unit) {
+    case ErrorUnit::Length: return length(residual);
+    case ErrorUnit::Angle: return angle(residual);
+    case ErrorUnit::JointUnit: return isPrismatic(model, task.dof) ? length(residual) : angle(residual);
+    case ErrorUnit::Mixed: return tr("%1 (m and rad)").arg(number(residual));
     }
     return number(residual);
 }
