@@ -17,6 +17,7 @@
 
 namespace marionette {
 
+// Each kind is one file under engine/src/task_kinds/, registered in registry.cpp.
 enum class TaskKind {
     Position,      // a point on a link
     Orientation,   // a link's full orientation
@@ -28,6 +29,7 @@ enum class TaskKind {
     LoopClosure,   // two links kept together (chapter 6); always at the highest priority
 };
 
+// The kind's name in the stack and project formats ("axis_alignment").
 std::string_view toString(TaskKind kind);
 
 // The controlled axes: the thesis's task-space matrix M (section 4.2) as the selected axes of a
@@ -47,41 +49,53 @@ struct AxisSelection {
     int count() const { return int(axes[0]) + int(axes[1]) + int(axes[2]); }
 };
 
+// One task of a stack. What each kind does with it (error, Jacobian, checks, format, keyframe
+// target) is its behaviour in task_kind.hpp; the members below are the data of every kind, the
+// common ones first, then the parameters, each group marked with the kinds that use it.
 struct Task {
+    // ---- common to every kind ----
     std::string id;   // stable and unique within a stack; what projects and keyframes refer to
     std::string name; // for people
     TaskKind kind = TaskKind::Position;
     bool enabled = true;
     int level = 1;     // priority level: smaller is more important; loop closures always come first
     double weight = 1.0; // weight among the tasks of one level (the thesis's C)
+    int base = 0; // link the task is seen from; its target is expressed in this link's frame
 
-    int base = 0;  // link the task is seen from; its target is expressed in this link's frame
-    int link = -1; // effector link (Position, Orientation, AxisAlignment, Pose, LoopClosure's first)
+    // ---- on a link: Position, Orientation, AxisAlignment, Pose; LoopClosure's first link ----
+    int link = -1; // effector link
     Eigen::Vector3d pointInLink = Eigen::Vector3d::Zero(); // m, link frame (Position, Pose)
     Eigen::Vector3d axisInLink = Eigen::Vector3d::UnitZ();  // unit, link frame (AxisAlignment)
 
+    // ---- controlled axes (the thesis's M) ----
     AxisSelection linearAxes;  // Position, Pose, CenterOfMass, LoopClosure
     AxisSelection angularAxes; // Orientation, AxisAlignment (frame only), Pose, LoopClosure
 
-    // targets, in the base link's frame
-    Eigen::Vector3d targetPosition = Eigen::Vector3d::Zero();                  // m
-    Eigen::Quaterniond targetOrientation = Eigen::Quaterniond::Identity();     // unit
-    Eigen::Vector3d targetDirection = Eigen::Vector3d::UnitZ();                // unit
-    int dof = -1;               // JointValue: the degree of freedom
-    double targetValue = 0.0;   // JointValue: rad or m
-    Eigen::VectorXd restPose;   // Posture: one value per degree of freedom (rad or m)
-    // Posture: how firmly the rest pose holds each degree of freedom, relative (> 0, usually at
-    // most 1); its rows are scaled by the square root, so the rest pose's objective is
+    // ---- targets, in the base link's frame ----
+    Eigen::Vector3d targetPosition = Eigen::Vector3d::Zero();              // m: Position, Pose, CenterOfMass
+    Eigen::Quaterniond targetOrientation = Eigen::Quaterniond::Identity(); // unit: Orientation, Pose
+    Eigen::Vector3d targetDirection = Eigen::Vector3d::UnitZ();            // unit: AxisAlignment
+
+    // ---- JointValue ----
+    int dof = -1;             // the degree of freedom
+    double targetValue = 0.0; // rad or m
+
+    // ---- Posture ----
+    Eigen::VectorXd restPose; // one value per degree of freedom (rad or m)
+    // How firmly the rest pose holds each degree of freedom, relative (> 0, usually at most 1);
+    // its rows are scaled by the square root, so the rest pose's objective is
     // Σ wᵢ (qᵢ − restᵢ)². Empty: all 1 (the thesis's default value task).
     Eigen::VectorXd restWeights;
-    // CenterOfMass with two controlled axes: where the centre of mass may be, as offsets from
-    // targetPosition along those two axes (m): a convex polygon, counter-clockwise, e.g. the
-    // support polygon inset by a margin. Empty: exactly at the target (the thesis's task). Inside
-    // it the task asks nothing and leaves the lower levels free; outside, its error is the way
-    // back to the polygon's edge.
+
+    // ---- CenterOfMass ----
+    // With two controlled axes: where the centre of mass may be, as offsets from targetPosition
+    // along those two axes (m): a convex polygon, counter-clockwise, e.g. the support polygon
+    // inset by a margin. Empty: exactly at the target (the thesis's task). Inside it the task
+    // asks nothing and leaves the lower levels free; outside, its error is the way back to the
+    // polygon's edge.
     std::vector<Eigen::Vector2d> region;
 
-    // LoopClosure: `otherLink` as seen from `link` when the loop is closed
+    // ---- LoopClosure: `otherLink` as seen from `link` when the loop is closed ----
     int otherLink = -1;
     Eigen::Isometry3d closureOffset = Eigen::Isometry3d::Identity();
     bool closePosition = true;
