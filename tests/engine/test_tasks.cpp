@@ -4,6 +4,7 @@
 #include "testsupport.hpp"
 
 #include <marionette/stack_json.hpp>
+#include <marionette/task_kind.hpp>
 #include <marionette/tasks.hpp>
 #include <marionette/urdf.hpp>
 
@@ -89,11 +90,10 @@ void TestTasks::jacobianMatchesFiniteDifferences_data()
     QTest::addColumn<QString>("base");
     QTest::addColumn<QString>("link");
     QTest::addColumn<int>("selection"); // 0 all, 1 axis y, 2 line along x, 3 plane normal z in a rotated frame
-    const std::vector<std::pair<const char*, TaskKind>> kinds = {
-        {"position", TaskKind::Position},   {"orientation", TaskKind::Orientation}, {"axis", TaskKind::AxisAlignment},
-        {"pose", TaskKind::Pose},           {"com", TaskKind::CenterOfMass},        {"joint", TaskKind::JointValue},
-        {"posture", TaskKind::Posture},     {"loop", TaskKind::LoopClosure}};
-    for (const auto& [name, kind] : kinds) {
+    // every registered kind: a new kind is checked as soon as it is registered
+    for (const TaskKindBehaviour* behaviour : taskKinds()) {
+        const TaskKind kind = behaviour->kind;
+        const char* name = behaviour->name.data(); // a literal: null-terminated
         for (int selection = 0; selection < 4; ++selection) {
             QTest::addRow("%s torso→r_hand sel%d", name, selection) << int(kind) << "torso" << "r_hand" << selection;
             QTest::addRow("%s l_sole→r_hand sel%d", name, selection) << int(kind) << "l_sole" << "r_hand" << selection;
@@ -245,6 +245,15 @@ void TestTasks::kindNames()
     QCOMPARE(toString(TaskKind::CenterOfMass), std::string_view("center_of_mass"));
     QCOMPARE(toString(TaskKind::LoopClosure), std::string_view("loop_closure"));
     QCOMPARE(toString(TaskKind::AxisAlignment), std::string_view("axis_alignment"));
+    // the registry: every kind once, found by its name, in the order of the enum
+    for (std::size_t i = 0; i < taskKinds().size(); ++i) {
+        const TaskKindBehaviour* behaviour = taskKinds()[i];
+        QCOMPARE(int(behaviour->kind), int(i));
+        QCOMPARE(&behaviourOf(behaviour->kind), behaviour);
+        QCOMPARE(toString(behaviour->kind), behaviour->name);
+        QVERIFY(taskKindNamed(behaviour->name) == behaviour->kind);
+    }
+    QVERIFY(!taskKindNamed("unknown"));
 }
 
 void TestTasks::stackJsonRoundTrip()
