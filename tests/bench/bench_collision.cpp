@@ -11,11 +11,13 @@
 #include <marionette/avoidance.hpp>
 #include <marionette/collision.hpp>
 #include <marionette/render/meshpoints.hpp>
+#include <marionette/setup.hpp>
 #include <marionette/solver.hpp>
 #include <marionette/urdf.hpp>
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <random>
@@ -132,6 +134,64 @@ void BM_HumanoidSolve(benchmark::State& state)
     state.SetLabel(state.range(0) ? "with avoidance" : "without avoidance");
 }
 BENCHMARK(BM_HumanoidSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// A hand dragged into the chest, the robot fresh from its URDF (its default stack and ready
+// pose): 40 steps from the hand's rest position to the torso's origin, each solved from the last,
+// as the editor's drag does, without and with avoidance (its constraints below the feet's pins).
+// Per step: time, solver iterations, and what avoidance adds per iteration.
+void BM_DragIntoChest(benchmark::State& state)
+{
+    const int which = int(state.range(0));
+    const bool avoid = state.range(1) != 0;
+    const auto model = robot(which);
+    if (!model) {
+        state.SkipWithError("../shared/robots is absent");
+        return;
+    }
+    SetupOptions setupOptions;
+    setupOptions.readMesh = render::meshPointsReader();
+    const RobotSetup setup = setupRobot(*model, nullptr, setupOptions);
+    TaskStack stack = setup.stack.stack;
+    Task* hand = nullptr;
+    for (Task& task : stack.tasks)
+        if (task.link == setup.roles.rightHand && task.kind != TaskKind::LoopClosure)
+            hand = &task;
+    const int torso = setup.roles.trunk;
+    if (!hand || torso < 0) {
+        state.SkipWithError("no right hand task or trunk");
+        return;
+    }
+    KinematicsData data(*model);
+    forwardKinematics(*model, data, setup.restPose);
+    const Eigen::Vector3d from = hand->targetPosition;
+    const Eigen::Vector3d to = relativeTransform(*model, data, hand->base, torso).translation();
+    Solver plain(model);
+    AvoidanceSettings settings;
+    settings.supportLinks = supportLinksOf(setup.roles);
+    AvoidingSolver avoiding(model, collisionOf(which), settings);
+    constexpr int steps = 40;
+    long iterations = 0, solves = 0, exhausted = 0;
+    double spentMs = 0.0;
+    for (auto _ : state) {
+        const auto start = std::chrono::steady_clock::now();
+        Eigen::VectorXd q = setup.restPose;
+        for (int step = 1; step <= steps; ++step) {
+            hand->targetPosition = from + (to - from) * (double(step) / steps);
+            auto solved = avoid ? avoiding.solve(stack, q, setup.stack.options) : plain.solve(stack, q, setup.stack.options);
+            q = solved->q;
+            iterations += solved->iterations;
+            exhausted += solved->status == SolveStatus::BudgetExhausted;
+            ++solves;
+        }
+        spentMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    }
+    state.counters["ms_per_step"] = spentMs / double(solves);
+    state.counters["us_per_iteration"] = 1e3 * spentMs / double(iterations);
+    state.counters["iterations_per_step"] = double(iterations) / double(solves);
+    state.counters["budget_spent_steps"] = double(exhausted) / double(state.iterations());
+    state.SetLabel(model->name + (avoid ? ", with avoidance" : ", without avoidance"));
+}
+BENCHMARK(BM_DragIntoChest)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond)->Iterations(3);
 
 } // namespace
 
