@@ -33,10 +33,10 @@ Eigen::Vector3d alignmentRotation(const Eigen::Vector3d& current, const Eigen::V
     return angle * target.unitOrthogonal(); // antipodal: any axis ⊥ target turns it back
 }
 
-class AxisAlignmentKind final : public TaskKindBehaviour {
+class AxisAlignmentKind final : public LinkKindBehaviour {
 public:
     AxisAlignmentKind()
-        : TaskKindBehaviour(TaskKind::AxisAlignment, "axis_alignment", "axis alignment", TaskSubject::Link, ErrorUnit::Angle, TargetDirection)
+        : LinkKindBehaviour(TaskKind::AxisAlignment, "axis_alignment", "axis alignment", TaskSubject::Link, ErrorUnit::Angle, TargetDirection)
     {
     }
 
@@ -92,12 +92,6 @@ public:
         out["link"] = model.links[task.link].name;
         out["axis"] = stack_format::vector3(task.axisInLink);
         target["direction"] = stack_format::vector3(task.targetDirection);
-    }
-
-    void currentTarget(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, const Task& task,
-                       TaskTarget& target) const override
-    {
-        linkTarget(model, data, task, target);
     }
 
     void followConfiguration(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, Task& task) const override

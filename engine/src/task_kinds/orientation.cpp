@@ -7,10 +7,10 @@ namespace marionette::kinds {
 
 namespace {
 
-class OrientationKind final : public TaskKindBehaviour {
+class OrientationKind final : public LinkKindBehaviour {
 public:
     OrientationKind()
-        : TaskKindBehaviour(TaskKind::Orientation, "orientation", "orientation", TaskSubject::Link, ErrorUnit::Angle, TargetOrientation)
+        : LinkKindBehaviour(TaskKind::Orientation, "orientation", "orientation", TaskSubject::Link, ErrorUnit::Angle, TargetOrientation)
     {
     }
 
@@ -46,17 +46,6 @@ public:
         out["link"] = model.links[task.link].name;
         out["angular_axes"] = stack_format::selectionToJson(task.angularAxes);
         target["orientation"] = stack_format::quaternion(task.targetOrientation);
-    }
-
-    void currentTarget(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, const Task& task,
-                       TaskTarget& target) const override
-    {
-        linkTarget(model, data, task, target);
-    }
-
-    void followConfiguration(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, Task& task) const override
-    {
-        followLink(model, data, task);
     }
 
     void blendTarget(const TargetBlend& blend, const Task&, Task& task) const override { task.targetOrientation = blendOrientation(blend); }

@@ -7,9 +7,9 @@ namespace marionette::kinds {
 
 namespace {
 
-class PoseKind final : public TaskKindBehaviour {
+class PoseKind final : public LinkKindBehaviour {
 public:
-    PoseKind() : TaskKindBehaviour(TaskKind::Pose, "pose", "pose", TaskSubject::Link, ErrorUnit::Mixed, TargetPosition | TargetOrientation) {}
+    PoseKind() : LinkKindBehaviour(TaskKind::Pose, "pose", "pose", TaskSubject::Link, ErrorUnit::Mixed, TargetPosition | TargetOrientation) {}
 
     int dimension(const Model&, const Task& task) const override { return task.linearAxes.count() + task.angularAxes.count(); }
 
@@ -51,17 +51,6 @@ public:
         out["angular_axes"] = stack_format::selectionToJson(task.angularAxes);
         target["position"] = stack_format::vector3(task.targetPosition);
         target["orientation"] = stack_format::quaternion(task.targetOrientation);
-    }
-
-    void currentTarget(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, const Task& task,
-                       TaskTarget& target) const override
-    {
-        linkTarget(model, data, task, target);
-    }
-
-    void followConfiguration(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, Task& task) const override
-    {
-        followLink(model, data, task);
     }
 
     void blendTarget(const TargetBlend& blend, const Task&, Task& task) const override

@@ -9,9 +9,9 @@ namespace marionette::kinds {
 
 namespace {
 
-class PositionKind final : public TaskKindBehaviour {
+class PositionKind final : public LinkKindBehaviour {
 public:
-    PositionKind() : TaskKindBehaviour(TaskKind::Position, "position", "position", TaskSubject::Link, ErrorUnit::Length, TargetPosition) {}
+    PositionKind() : LinkKindBehaviour(TaskKind::Position, "position", "position", TaskSubject::Link, ErrorUnit::Length, TargetPosition) {}
 
     int dimension(const Model&, const Task& task) const override { return task.linearAxes.count(); }
 
@@ -51,17 +51,6 @@ public:
         out["point"] = stack_format::vector3(task.pointInLink);
         out["axes"] = stack_format::selectionToJson(task.linearAxes);
         target["position"] = stack_format::vector3(task.targetPosition);
-    }
-
-    void currentTarget(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, const Task& task,
-                       TaskTarget& target) const override
-    {
-        linkTarget(model, data, task, target);
-    }
-
-    void followConfiguration(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, Task& task) const override
-    {
-        followLink(model, data, task);
     }
 
     void blendTarget(const TargetBlend& blend, const Task&, Task& task) const override { task.targetPosition = blendPosition(blend); }

@@ -37,6 +37,22 @@ void linkTarget(const Model& model, const KinematicsData& data, const Task& task
 // targetPosition and targetOrientation of a task on a link set to where its point and its link are
 void followLink(const Model& model, const KinematicsData& data, Task& task);
 
+// The kinds of a task on an effector link (Position, Orientation, AxisAlignment, Pose): a key
+// records where the link is (linkTarget); a pose the user sets moves the target to the link
+// (followLink), which AxisAlignment does its own way.
+class LinkKindBehaviour : public TaskKindBehaviour {
+public:
+    using TaskKindBehaviour::TaskKindBehaviour;
+    void currentTarget(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, const Task& task, TaskTarget& target) const override
+    {
+        linkTarget(model, data, task, target);
+    }
+    void followConfiguration(const Model& model, const KinematicsData& data, const Eigen::VectorXd&, Task& task) const override
+    {
+        followLink(model, data, task);
+    }
+};
+
 // key target members between two keys: positions and values as the joint values are, orientations
 // by slerp, directions by the slerp of the turn from one to the other
 Eigen::Vector3d blendPosition(const TargetBlend& blend);
