@@ -71,6 +71,7 @@ private slots:
     void frontViewLooksAtTheRobotsFront();
     void handDragOnARealRobotMovesItsArm_data();
     void handDragOnARealRobotMovesItsArm();
+    void forearmDragCarriesTheHand();
 };
 
 namespace {
@@ -873,6 +874,44 @@ void TestEditorFirstHour::handDragOnARealRobotMovesItsArm()
         document.undoStack()->undo();
         QVERIFY((document.configuration() - start).norm() < 1e-12);
     }
+}
+
+void TestEditorFirstHour::forearmDragCarriesTheHand()
+{
+    // iCub fresh from its URDF: its forearm has no task (the hand beyond the wrist holds the
+    // hand's), so a drag of it adds a temporary one. The hand's task follows the forearm instead
+    // of holding the hand where it was: held, it fought the drag at the same level, and after a
+    // drag of 10 cm forward and up the hand was 2.7 cm off its task and the forearm short of
+    // where it was dragged
+    MARIONETTE_REQUIRE_SHARED_ROBOTS();
+    auto opened = Document::open(QString::fromStdString(test::sharedRobotPath("icub/example-robot-data/robots/icub_description/robots/icub.urdf")));
+    QVERIFY2(opened.ok(), opened.ok() ? "" : opened.error().message().c_str());
+    Document& document = *opened.value();
+    const Model& model = document.model();
+    const Eigen::VectorXd start = document.configuration();
+    const int forearm = model.findLink("r_forearm");
+    QVERIFY(forearm >= 0);
+    const std::string task = document.beginDrag(forearm, Eigen::Vector3d::Zero());
+    QVERIFY2(task.rfind("drag_", 0) == 0, task.c_str()); // a temporary task
+    const Eigen::Vector3d from = document.stack().find(task)->targetPosition;
+    for (int step = 1; step <= 10; ++step)
+        document.dragTo(from + Eigen::Vector3d(0.08, 0.0, 0.06) * (step / 10.0)); // forward and up (m, base frame)
+    document.commitDrag();
+    double hips = 0.0;
+    for (int d = 0; d < model.dofCount(); ++d)
+        if (model.joints[model.dofJoints[d]].name.find("hip") != std::string::npos)
+            hips = std::max(hips, std::abs(degrees(document.configuration()[d] - start[d])));
+    qInfo("the hips moved at most %.1f°", hips);
+    QVERIFY2(hips < 5.0, qPrintable(QString::number(hips)));
+    // the hand's task is on again after the drag, holding the hand where the drag left it
+    const Task* hand = document.stack().find("right_hand");
+    QVERIFY(hand && hand->enabled);
+    for (const TaskReport& report : document.lastSolve()->tasks)
+        if (report.id == "right_hand")
+            QVERIFY2(report.residual < 1e-4, qPrintable(QString::number(report.residual)));
+    // and undo gives the hand its task's old target back
+    document.undoStack()->undo();
+    QVERIFY((document.configuration() - start).cwiseAbs().maxCoeff() < 1e-9);
 }
 
 QTEST_MAIN(TestEditorFirstHour)

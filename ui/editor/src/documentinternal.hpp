@@ -43,6 +43,9 @@ struct Document::Drag {
     bool temporary = false;   // added for the drag; gone when it ends
     bool moved = false;       // an update happened (a click moves nothing)
     bool becamePose = false;  // a ring turned a position task: it now holds an orientation too
+    // tasks on links the temporary task's link carries (a hand beyond a dragged forearm), at its
+    // level or below: left out of the drag's solves, then set to where the drag put their links
+    std::vector<std::string> carried;
     QString name;             // for the undo text
 };
 

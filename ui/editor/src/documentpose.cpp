@@ -299,6 +299,21 @@ std::string Document::beginDrag(int link, const Eigen::Vector3d& pointInLink)
         carrier.link = link;
         carrier.pointInLink = pointInLink;
         carrier.targetPosition = relativeTransform(*m_model, m_kinematics, m_anchor.link, link) * pointInLink;
+        // The tasks on links this one carries, at its level or below, follow it instead of
+        // holding their links where they are: a hand held in place while its forearm is dragged
+        // fights the drag at the same level, and neither gets where it is asked (iCub, whose
+        // wrist joints put its hand task beyond the forearm: 2.7 cm off after a 10 cm drag).
+        const int joint = m_model->links[link].parentJoint;
+        for (Task& task : m_shown.tasks) {
+            if (joint < 0 || !task.enabled || task.level < carrier.level || task.id.rfind("pin_", 0) == 0)
+                continue;
+            if (behaviourOf(task.kind).subject != TaskSubject::Link || task.link < 0)
+                continue;
+            if (!jointMovesLink(*m_model, joint, task.link) || jointMovesLink(*m_model, joint, task.base))
+                continue;
+            task.enabled = false;
+            drag->carried.push_back(task.id);
+        }
         m_shown.tasks.push_back(carrier);
         drag->task = carrier.id;
         drag->temporary = true;
@@ -367,6 +382,16 @@ void Document::commitDrag()
             m_q = result->q;
             m_lastSolve = std::move(result.value());
         }
+    }
+    if (!drag->carried.empty()) {
+        // the carried tasks hold their links where the drag left them
+        KinematicsData data(*m_model);
+        forwardKinematics(*m_model, data, m_q);
+        for (const std::string& id : drag->carried)
+            if (Task* task = m_shown.find(id)) {
+                task->enabled = true;
+                behaviourOf(task->kind).followConfiguration(*m_model, data, m_q, *task);
+            }
     }
     PoseSide after = poseSide();
     after.unkeyed = drag->before.unkeyed;
