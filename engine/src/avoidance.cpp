@@ -1,4 +1,4 @@
-// Self-collision avoidance: one-sided distance constraints above the stack, re-linearised between solves.
+// Self-collision avoidance: one-sided distance constraints in the stack, re-linearised at every kinematics pass.
 
 #include "marionette/avoidance.hpp"
 
@@ -73,7 +73,7 @@ std::vector<double> pairMargins(const Model& model, const CollisionModel& collis
     placeShapes(collision, data, workspace);
     std::vector<PairDistance> distances;
     pairDistances(collision, workspace, settings.margin + 1e-4, distances);
-    // a pair closer than its margin at rest (the bundled humanoid's head above its torso) is kept
+    // a pair closer than its margin at rest (the samples' hips and thighs, 4.7 mm apart) is kept
     // no closer than a tenth of a millimetre less than it is there
     constexpr double below = 1e-4;
     for (const PairDistance& d : distances)
@@ -84,12 +84,14 @@ std::vector<double> pairMargins(const Model& model, const CollisionModel& collis
 
 const std::vector<double>& AvoidingSolver::marginsFor(const TaskStack& stack)
 {
+    // once per rest pose: a drag solves with the same one, and compares it without a copy
     const int n = m_model->dofCount();
     const Task* rest = stack.restPoseTask(n);
-    const Eigen::VectorXd restPose = rest ? rest->restPose : Eigen::VectorXd::Zero(n);
-    if (m_margins.empty() || m_marginsRest.size() != restPose.size() || m_marginsRest != restPose) {
-        m_margins = pairMargins(*m_model, *m_collision, m_settings, restPose);
-        m_marginsRest = restPose;
+    const bool same = rest ? m_marginsRest.size() == n && m_marginsRest == rest->restPose
+                           : m_marginsRest.size() == n && m_marginsRest.isZero(0.0);
+    if (m_margins.empty() || !same) {
+        m_marginsRest = rest ? rest->restPose : Eigen::VectorXd::Zero(n);
+        m_margins = pairMargins(*m_model, *m_collision, m_settings, m_marginsRest);
     }
     return m_margins;
 }

@@ -3,10 +3,10 @@
 // checked link pair (collision.hpp), above the user's tasks but below the support pins of a
 // standing robot (a collision is never avoided by lifting a foot). The stack is solved first as it
 // is; if the solution brings a pair inside its margin, every pair within the influence distance
-// joins a new level as a one-sided constraint (Kanoun's inequality tasks): the pair's distance
-// at least its margin, its row the distance's gradient. A constraint well beyond its margin has
-// zero rows and leaves the user's tasks free, like the balance region; one in a 2 mm band above it
-// holds its pair where it is; one short of it pushes the pair apart. The stack is solved again
+// joins a new level as a one-sided constraint (Kanoun's inequality tasks, Task::oneSided): the
+// pair's distance at least its margin, its row the distance's gradient. A constraint whose pair
+// keeps its margin has zero rows and leaves the user's tasks free, like the balance region; one
+// whose pair is inside it pushes the pair a millimetre beyond. The stack is solved again
 // from the seed, the constraints re-linearised at the pairs' witness points after every
 // kinematics pass (SolverOptions::beforeTasks), and again with the pairs that solution brings
 // near, at most a few rounds. Constraints are dropped at the next call.
@@ -79,7 +79,7 @@ private:
     std::vector<PairDistance> m_distances;
     std::vector<int> m_constrained;          // pairs with a constraint, in the order of their tasks
     std::vector<PairDistance> m_refreshed;   // their distances at the solver's last kinematics
-    TaskStack m_stack; // the user's tasks one level down, and the constraints at level 1
+    TaskStack m_stack; // the user's tasks, those below the constraints' level one down, and the constraints
     std::vector<double> m_margins; // pairMargins at m_marginsRest
     Eigen::VectorXd m_marginsRest;
     const std::vector<double>& marginsFor(const TaskStack& stack);

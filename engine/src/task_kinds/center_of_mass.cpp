@@ -110,10 +110,7 @@ public:
     std::optional<Error> readJson(const StackReader& reader, const nlohmann::json&, const nlohmann::json& target, const std::string& path,
                                   Task& out) const override
     {
-        const std::string targetPath = path + ".target";
-        if (auto e = reader.need(target, targetPath, "position"))
-            return e;
-        return reader.vector(target["position"], targetPath + ".position", out.targetPosition);
+        return readTargetPosition(reader, target, path, out);
     }
 
     void writeJson(const Model&, const Task& task, nlohmann::json& out, nlohmann::json& target) const override

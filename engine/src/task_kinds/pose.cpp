@@ -33,11 +33,9 @@ public:
     std::optional<Error> readJson(const StackReader& reader, const nlohmann::json&, const nlohmann::json& target, const std::string& path,
                                   Task& out) const override
     {
+        if (auto e = readTargetPosition(reader, target, path, out))
+            return e;
         const std::string targetPath = path + ".target";
-        if (auto e = reader.need(target, targetPath, "position"))
-            return e;
-        if (auto e = reader.vector(target["position"], targetPath + ".position", out.targetPosition))
-            return e;
         if (auto e = reader.need(target, targetPath, "orientation"))
             return e;
         return reader.quat(target["orientation"], targetPath + ".orientation", out.targetOrientation);
@@ -45,9 +43,7 @@ public:
 
     void writeJson(const Model& model, const Task& task, nlohmann::json& out, nlohmann::json& target) const override
     {
-        out["link"] = model.links[task.link].name;
-        out["point"] = stack_format::vector3(task.pointInLink);
-        out["axes"] = stack_format::selectionToJson(task.linearAxes);
+        writeLinkPoint(model, task, out);
         out["angular_axes"] = stack_format::selectionToJson(task.angularAxes);
         target["position"] = stack_format::vector3(task.targetPosition);
         target["orientation"] = stack_format::quaternion(task.targetOrientation);

@@ -39,17 +39,12 @@ public:
     std::optional<Error> readJson(const StackReader& reader, const nlohmann::json&, const nlohmann::json& target, const std::string& path,
                                   Task& out) const override
     {
-        const std::string targetPath = path + ".target";
-        if (auto e = reader.need(target, targetPath, "position"))
-            return e;
-        return reader.vector(target["position"], targetPath + ".position", out.targetPosition);
+        return readTargetPosition(reader, target, path, out);
     }
 
     void writeJson(const Model& model, const Task& task, nlohmann::json& out, nlohmann::json& target) const override
     {
-        out["link"] = model.links[task.link].name;
-        out["point"] = stack_format::vector3(task.pointInLink);
-        out["axes"] = stack_format::selectionToJson(task.linearAxes);
+        writeLinkPoint(model, task, out);
         target["position"] = stack_format::vector3(task.targetPosition);
     }
 

@@ -114,4 +114,19 @@ double blendValue(const TargetBlend& blend)
     return blend.vector([](const TaskTarget& t) -> Eigen::VectorXd { return Eigen::VectorXd::Constant(1, t.value); })[0];
 }
 
+std::optional<Error> readTargetPosition(const StackReader& reader, const nlohmann::json& target, const std::string& path, Task& out)
+{
+    const std::string targetPath = path + ".target";
+    if (auto e = reader.need(target, targetPath, "position"))
+        return e;
+    return reader.vector(target["position"], targetPath + ".position", out.targetPosition);
+}
+
+void writeLinkPoint(const Model& model, const Task& task, nlohmann::json& out)
+{
+    out["link"] = model.links[task.link].name;
+    out["point"] = stack_format::vector3(task.pointInLink);
+    out["axes"] = stack_format::selectionToJson(task.linearAxes);
+}
+
 } // namespace marionette::kinds

@@ -53,6 +53,12 @@ public:
     }
 };
 
+// target.position of a stack file's task at `path` (the kinds with a target point: position,
+// pose, centre of mass), its errors naming path.target.position
+std::optional<Error> readTargetPosition(const StackReader& reader, const nlohmann::json& target, const std::string& path, Task& out);
+// the members of a task on a point of a link: link, point and linear axes
+void writeLinkPoint(const Model& model, const Task& task, nlohmann::json& out);
+
 // key target members between two keys: positions and values as the joint values are, orientations
 // by slerp, directions by the slerp of the turn from one to the other
 Eigen::Vector3d blendPosition(const TargetBlend& blend);
