@@ -14,9 +14,14 @@
 //       (the rest pose) takes that SVD in an orthonormal basis F of the nullspace,
 //       J N = (J F) Fᵀ, unless the levels above are nearly singular; the N³ keeps the step out of
 //       the levels above where N is far from idempotent (near their singularities);
-//     joints that would leave their limits are moved onto the limit and locked for the rest of
-//       the level; the level is re-solved with the free joints, which also take over the error
-//       the clamped joints leave behind, in this level and in the levels above (listing 7.2);
+//     joints on a limit that the step pushes beyond it are held there, and the step solved
+//       again; joints that would then leave their limits are moved onto the limit and locked for
+//       the rest of the level; the level is re-solved with the free joints, which also take over
+//       the error the clamped joints leave behind, in this level and in the levels above
+//       (listing 7.2); a joint an accepted step left on a limit it pushed it to stays held for
+//       the levels below in that iteration (the active set of the levels above, as in
+//       hierarchical QP: Escande, Mansard & Wieber 2014), so a lower level cannot pull it off
+//       for the level above to push it back, a zigzag that never settles;
 //     step-size control: the step (halved when needed) is accepted only if no level above grows
 //       by more than 1e-10 over its value after its own step and either this level's residual
 //       falls by a fraction of what its linear model promises (Armijo) or a level above at least
@@ -30,10 +35,11 @@
 //       leaves out is as large as JᵀJ there) takes Newton steps instead: the Hessian of its
 //       Lagrangian ½‖e‖² + λᵀc (the levels above held, λ their least-squares multipliers) by
 //       forward differences of the gradient, (N H N + μI) v = N Jᵀe with a Levenberg–Marquardt μ
-//       (Nielsen's update), the reduced-Hessian step of SQP (Nocedal & Wright, ch. 18); when the
-//       clamping onto joint limits leaves it no descent step it is projected onto the limits
-//       instead (Bertsekas 1982), and failing that the Gauss–Newton step is taken; a Newton step
-//       the step-size control rejects returns the level to Gauss–Newton.
+//       (Nielsen's update), the reduced-Hessian step of SQP (Nocedal & Wright, ch. 18),
+//       shortened so that it stops on the first limit it meets (the ratio test of active-set
+//       methods) rather than clamped; when that leaves it no descent step it is projected onto
+//       the limits instead (Bertsekas 1982), and failing that the Gauss–Newton step is taken; a
+//       Newton step the step-size control rejects returns the level to Gauss–Newton.
 // Stops when every task is within tolerance, or at the iteration or time budget, or when the
 // iteration has settled (closest reachable, or limited by joint limits when joints were clamped):
 // no level's extrapolated distance to its optimum exceeds half the tolerance, and ten iterations
@@ -102,6 +108,9 @@ constexpr double kNoiseGain = 1e-12;
 // the Newton step with a finite-difference Hessian of the level's Lagrangian is kept for robots up
 // to this many degrees of freedom (one kinematics pass per joint and step)
 constexpr int kNewtonMaxDof = 80;
+// rad or m: a joint this near its limit is on it (held there, and left out of the ratio test of
+// Newton's step, which may stop a rounding error short of the limit)
+constexpr double kLimitSnap = 1e-9;
 // a level whose residual fell by less than this fraction in kSlowIterations iterations in a row
 // converges linearly (a singular or out-of-reach optimum): it switches to the Newton step
 constexpr double kSlowReduction = 0.1;
@@ -171,7 +180,7 @@ struct Solver::Workspace {
     explicit Workspace(const Model& model) : kin(model), n(model.dofCount())
     {
         autoLoops = loopClosureTasks(model, Eigen::VectorXd::Zero(n));
-        for (auto* v : {&q, &qTrial, &qStart, &dq, &dqRestore, &d, &x, &xh, &v, &scaleBase, &scaleCur, &lower, &upper})
+        for (auto* v : {&q, &qTrial, &qStart, &dq, &dqRestore, &d, &x, &xh, &v, &scaleBase, &scaleCur, &stepScale, &held, &lower, &upper})
             v->resize(n);
     }
 
@@ -302,6 +311,9 @@ struct Solver::Workspace {
     Eigen::MatrixXd jraw, js;
     Eigen::VectorXd e;
     Eigen::VectorXd q, qTrial, qStart, dq, dqRestore, d, x, xh, v, scaleBase, scaleCur, lower, upper;
+    // the joint scaling of the level's last step (0 where it was clamped or held), and the joints
+    // a level above held on a limit in this iteration (1), which the levels below leave there
+    Eigen::VectorXd stepScale, held;
     // the time budget: no costly pass starts that would not end before the deadline
     bool timed = false;
     std::chrono::steady_clock::time_point deadline;
@@ -662,6 +674,12 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
     const int m = g.row0;
     const int r = g.rows;
     scaleCur = scaleBase;
+    // a joint that a level above pushed onto its limit in this iteration stays there: moving it
+    // off (while the free joints keep the level above at first order) loses that level at second
+    // order, and its next step would put it back, in a zigzag of steps that never settles
+    for (int i = 0; i < n; ++i)
+        if (held[i] != 0.0 && (config[i] <= lower[i] + kLimitSnap || config[i] >= upper[i] - kLimitSnap))
+            scaleCur[i] = 0.0;
     d.setZero();
     bool clamped = false;
     for (int pass = 0; pass <= n; ++pass) {
@@ -745,25 +763,57 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
         step = d + scaleCur.cwiseProduct(x);
         g.analysed = true;
 
-        // listing 7.2: joints leaving their limits go onto the limit and stay there for this level
+        // Joints on their limit that the step pushes beyond it are held first, alone, and the
+        // step solved again: without them the others may no longer overshoot (clamping them too
+        // would move joints at a stationary point of the level, where the step of the free joints
+        // is zero)
         bool violated = false;
+        double ratio = 1.0;
+        bool holding = false;
+        for (int i = 0; i < n; ++i)
+            if (scaleCur[i] != 0.0 && ((config[i] >= upper[i] - kLimitSnap && step[i] > 0.0) || (config[i] <= lower[i] + kLimitSnap && step[i] < 0.0))) {
+                d[i] = std::clamp(config[i] + step[i], lower[i], upper[i]) - config[i];
+                scaleCur[i] = 0.0;
+                holding = true;
+            }
+        if (holding) {
+            clamped = true;
+            continue;
+        }
+        // listing 7.2: joints leaving their limits go onto the limit and stay there for this level.
+        // Newton's step is instead shortened so that the first of them stops on its limit (the
+        // ratio test of active-set methods, Nocedal & Wright 16.5): clamping a step that long
+        // moves joints onto their limits by more than the free joints can take back in the levels
+        // above (a whole-body Newton step of 3 rad left the pinned foot 1.8 m off per unit step)
         for (int i = 0; i < n; ++i) {
             if (scaleCur[i] == 0.0)
                 continue;
             const double target = config[i] + step[i];
             if (target > upper[i] || target < lower[i]) {
-                // projected Newton (Bertsekas 1982), when the clamped step is no descent step:
-                // only a joint already on its limit and pushed beyond it is held, one that would
-                // overshoot is put onto its limit by the line search's projection
-                if (projectedNewton && g.usedNewton && config[i] > lower[i] && config[i] < upper[i])
+                // a joint within kLimitSnap of its limit counts as on it: a step shortened onto a
+                // limit may stop a rounding error short of it
+                if (g.usedNewton && config[i] > lower[i] + kLimitSnap && config[i] < upper[i] - kLimitSnap) {
+                    // projected Newton (Bertsekas 1982), when the shortened step is no descent
+                    // step: a joint that would overshoot is put onto its limit by the line
+                    // search's projection
+                    if (!projectedNewton)
+                        ratio = std::min(ratio, (std::clamp(target, lower[i], upper[i]) - config[i]) / step[i]);
                     continue;
+                }
                 d[i] = std::clamp(target, lower[i], upper[i]) - config[i];
                 scaleCur[i] = 0.0;
                 violated = true;
             }
         }
-        if (!violated)
+        if (!violated) {
+            if (ratio < 1.0) {
+                step -= d;
+                step *= ratio;
+                step += d;
+                g.modelGain *= ratio * (2.0 - ratio); // the quadratic model along the shortened step
+            }
             return clamped;
+        }
         clamped = true;
     }
     return clamped;
@@ -946,6 +996,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         w.deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(options.timeBudgetMs));
 
     // warm start from the seed, brought inside the limits
+    w.held.setZero();
     w.q = seed;
     w.clampInto(w.q);
 
@@ -977,6 +1028,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         }
         ++iterations;
         w.qStart = w.q;
+        w.held.setZero();
         bool limitsActive = false;
         bool stepped = false; // some level had a step worth trying
         bool improving = false;
@@ -1018,6 +1070,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             }
             if (w.outOfTime)
                 break;
+            w.stepScale = w.scaleCur;
             const double modelCurvature = group.u.squaredNorm();
             bool accepted = false;
             double alpha = boost;
@@ -1067,9 +1120,18 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                 group.mu = 0.0;
                 group.nu = 2.0;
             }
-            if (accepted)
+            if (accepted) {
                 w.q = w.qTrial;
-            else if (worthStep)
+                // the joints this step left on a limit it pushed them to (clamped, or the one that
+                // shortened Newton's step)
+                for (int i = 0; i < w.n; ++i) {
+                    if (w.scaleBase[i] == 0.0)
+                        continue;
+                    const bool pushed = w.stepScale[i] == 0.0;
+                    if ((w.q[i] <= w.lower[i] + kLimitSnap && (pushed || w.dq[i] < 0.0)) || (w.q[i] >= w.upper[i] - kLimitSnap && (pushed || w.dq[i] > 0.0)))
+                        w.held[i] = 1.0;
+                }
+            } else if (worthStep)
                 w.evaluate(model, w.q, lastGroup);
             group.ref = group.residual;
             // stall test: the distance left to this level's optimum, extrapolated geometrically
@@ -1175,6 +1237,7 @@ Result<Eigen::VectorXd> Solver::levelStep(const TaskStack& stack, const Eigen::V
         return *error;
     w.timed = false;
     w.outOfTime = false;
+    w.held.setZero();
     w.q = q;
     w.clampInto(w.q);
     for (int k = 0; k <= lastGroup; ++k) {
