@@ -93,6 +93,11 @@ constexpr double kNullspaceDamping = 1e-10; // ε of the nullspace projectors (e
 // nearer the edge the task holds it where it is, so that it does not chatter across the edge
 constexpr double kRegionBand = 0.002;
 constexpr double kPrioritySlack = 1e-10;    // growth a lower level may cause in a level above
+// A level of linear tasks (rest pose, joint values) restores the levels above to within this of
+// their values, not kPrioritySlack: its own model is exact, so what its steps do to the levels
+// above is all the curvature it meets, and a trial left with that drift is pulled back by the
+// level above next iteration, a cycle in which the rest pose gains 1e-9 and loses it again
+constexpr double kRestorationSlack = 1e-13;
 constexpr int kHalvings = 10;               // step-size control: α down to 2⁻¹⁰
 constexpr int kRestorationSweeps = 2;
 constexpr double kNoiseFloor = 1e-12;       // a residual this small is rounding: no step is tried
@@ -109,8 +114,9 @@ constexpr double kNoiseGain = 1e-12;
 // to this many degrees of freedom (one kinematics pass per joint and step)
 constexpr int kNewtonMaxDof = 80;
 // rad or m: a joint this near its limit is on it (held there, and left out of the ratio test of
-// Newton's step, which may stop a rounding error short of the limit)
-constexpr double kLimitSnap = 1e-9;
+// Newton's step): a step shortened onto a limit, then restored onto the levels above, may stop
+// 4e-8 short of it, and the next Newton step would be shortened to nothing
+constexpr double kLimitSnap = 1e-6;
 // a level whose residual fell by less than this fraction in kSlowIterations iterations in a row
 // converges linearly (a singular or out-of-reach optimum): it switches to the Newton step
 constexpr double kSlowReduction = 0.1;
@@ -180,7 +186,7 @@ struct Solver::Workspace {
     explicit Workspace(const Model& model) : kin(model), n(model.dofCount())
     {
         autoLoops = loopClosureTasks(model, Eigen::VectorXd::Zero(n));
-        for (auto* v : {&q, &qTrial, &qStart, &dq, &dqRestore, &d, &x, &xh, &v, &scaleBase, &scaleCur, &stepScale, &held, &lower, &upper})
+        for (auto* v : {&q, &qTrial, &qStart, &dq, &dqRestore, &d, &x, &xh, &v, &scaleBase, &scaleCur, &stepScale, &held, &multiplierScale, &lower, &upper})
             v->resize(n);
     }
 
@@ -314,6 +320,7 @@ struct Solver::Workspace {
     // the joint scaling of the level's last step (0 where it was clamped or held), and the joints
     // a level above held on a limit in this iteration (1), which the levels below leave there
     Eigen::VectorXd stepScale, held;
+    Eigen::VectorXd multiplierScale; // the joints the Lagrangian's multipliers are fitted on (1)
     // the time budget: no costly pass starts that would not end before the deadline
     bool timed = false;
     std::chrono::steady_clock::time_point deadline;
@@ -344,7 +351,7 @@ struct Solver::Workspace {
     void lagrangianHessian(const Model& model, int k, int lastGroup);
     void newtonStep(Group& g, const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& jk);
     bool freeSubspace(Group& g, const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& jk);
-    bool higherLevelsWorse(int k) const;
+    bool higherLevelsWorse(int k, double slack = kPrioritySlack) const;
     bool levelHasError(int k, double tolerance) const;
     // whether level k has a task whose error is not linear in the joints (Gauss–Newton is exact
     // for a rest pose or a joint value)
@@ -408,10 +415,10 @@ void Solver::Workspace::jacobians(const Model& model, int lastGroup)
     jacobiansValid = std::max(jacobiansValid, lastGroup);
 }
 
-bool Solver::Workspace::higherLevelsWorse(int k) const
+bool Solver::Workspace::higherLevelsWorse(int k, double slack) const
 {
     for (int j = 0; j < k; ++j)
-        if (groups[j].residual > groups[j].ref + kPrioritySlack)
+        if (groups[j].residual > groups[j].ref + slack)
             return true;
     return false;
 }
@@ -509,15 +516,17 @@ bool Solver::Workspace::higherLevelImproved(int k) const
 
 // Restoration after a trial step of level k: Gauss–Newton steps of all levels above stacked,
 // (Ĵᵀ(ĴĴᵀ + λI)⁻¹ ê with λ = ½‖ê‖² + ε), joints at their limits held, until none is worse
-// than after its own step. Second-order drift is small, so one or two steps suffice.
+// than after its own step by more than kPrioritySlack (kRestorationSlack when level k has only
+// linear tasks). Second-order drift is small, so one or two steps suffice.
 void Solver::Workspace::restore(const Model& model, int k, int lastGroup)
 {
     Group& g = groups[k];
     const int m = g.row0;
-    for (int sweep = 0; sweep < kRestorationSweeps && higherLevelsWorse(k); ++sweep) {
+    const double slack = nonlinearLevel(k) ? kPrioritySlack : kRestorationSlack;
+    for (int sweep = 0; sweep < kRestorationSweeps && higherLevelsWorse(k, slack); ++sweep) {
         jacobians(model, k - 1);
         for (int i = 0; i < n; ++i)
-            scaleCur[i] = qTrial[i] <= lower[i] || qTrial[i] >= upper[i] ? 0.0 : scaleBase[i];
+            scaleCur[i] = qTrial[i] <= lower[i] + kLimitSnap || qTrial[i] >= upper[i] - kLimitSnap ? 0.0 : scaleBase[i];
         js.topRows(m).noalias() = jraw.topRows(m) * scaleCur.asDiagonal();
         const auto c = js.topRows(m);
         g.gram.noalias() = c * c.transpose();
@@ -553,11 +562,20 @@ void Solver::Workspace::lagrangianHessian(const Model& model, int k, int lastGro
     const int m = g.row0, r = g.rows;
     constexpr double h = 1e-6;
     if (m > 0) {
-        const auto c = jraw.topRows(m);
+        // the multipliers balance the gradient on the joints free to move: a joint locked, held
+        // by a level above, or on a limit that the gradient pushes it beyond has its own bound's
+        // multiplier, and counting its gradient here would bend the Hessian's constraint term
+        // (Newton's steps then converge only linearly)
+        g.hz.noalias() = jraw.middleRows(m, r).transpose() * e.segment(m, r);
+        for (int i = 0; i < n; ++i) {
+            const bool pushedOut = (q[i] >= upper[i] - kLimitSnap && g.hz[i] > 0.0) || (q[i] <= lower[i] + kLimitSnap && g.hz[i] < 0.0);
+            multiplierScale[i] = scaleBase[i] == 0.0 || pushedOut || (held[i] != 0.0 && (q[i] >= upper[i] - kLimitSnap || q[i] <= lower[i] + kLimitSnap)) ? 0.0 : 1.0;
+        }
+        js.topRows(m).noalias() = jraw.topRows(m) * multiplierScale.asDiagonal();
+        const auto c = js.topRows(m);
         g.gram.noalias() = c * c.transpose();
         g.gram.diagonal().array() += kNullspaceDamping;
         g.llt.compute(g.gram);
-        g.hz.noalias() = jraw.middleRows(m, r).transpose() * e.segment(m, r);
         g.lam.noalias() = c * g.hz;
         g.llt.solveInPlace(g.lam);
     }
