@@ -93,10 +93,11 @@ constexpr double kNullspaceDamping = 1e-10; // ε of the nullspace projectors (e
 // nearer the edge the task holds it where it is, so that it does not chatter across the edge
 constexpr double kRegionBand = 0.002;
 constexpr double kPrioritySlack = 1e-10;    // growth a lower level may cause in a level above
-// A level of linear tasks (rest pose, joint values) restores the levels above to within this of
-// their values, not kPrioritySlack: its own model is exact, so what its steps do to the levels
-// above is all the curvature it meets, and a trial left with that drift is pulled back by the
-// level above next iteration, a cycle in which the rest pose gains 1e-9 and loses it again
+// A level of linear tasks (rest pose, joint values) that has slowed down (kSlowIterations) restores
+// the levels above to within this of their values, not kPrioritySlack: its own model is exact, so
+// what its steps do to the levels above is all the curvature it meets, and a trial left with that
+// drift is pulled back by the level above next iteration, a cycle in which the rest pose gains
+// 1e-9 and loses it again. Only once slow: the extra sweeps cost a hand step 15 %
 constexpr double kRestorationSlack = 1e-13;
 constexpr int kHalvings = 10;               // step-size control: α down to 2⁻¹⁰
 constexpr int kRestorationSweeps = 2;
@@ -517,12 +518,12 @@ bool Solver::Workspace::higherLevelImproved(int k) const
 // Restoration after a trial step of level k: Gauss–Newton steps of all levels above stacked,
 // (Ĵᵀ(ĴĴᵀ + λI)⁻¹ ê with λ = ½‖ê‖² + ε), joints at their limits held, until none is worse
 // than after its own step by more than kPrioritySlack (kRestorationSlack when level k has only
-// linear tasks). Second-order drift is small, so one or two steps suffice.
+// linear tasks and has slowed down). Second-order drift is small, so one or two steps suffice.
 void Solver::Workspace::restore(const Model& model, int k, int lastGroup)
 {
     Group& g = groups[k];
     const int m = g.row0;
-    const double slack = nonlinearLevel(k) ? kPrioritySlack : kRestorationSlack;
+    const double slack = nonlinearLevel(k) || g.slow < kSlowIterations ? kPrioritySlack : kRestorationSlack;
     for (int sweep = 0; sweep < kRestorationSweeps && higherLevelsWorse(k, slack); ++sweep) {
         jacobians(model, k - 1);
         for (int i = 0; i < n; ++i)
