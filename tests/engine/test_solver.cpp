@@ -151,6 +151,7 @@ private slots:
     void singularZeroPoseReachesTheOptimum();
     void rhomboidJustOutOfReachSettles();
     void wholeBodyFarOutOfReachSettles();
+    void wholeBodyTargetsSettleWithinTheBudget();
     void levelStepLeavesTheLevelsAbove();
     void stabilisationKeepsNearSingularLevelsAbove();
     void balanceRegionLeavesTheBodyFree();
@@ -693,6 +694,29 @@ void TestSolver::wholeBodyFarOutOfReachSettles()
         allCount = scope.count();
     }
     QCOMPARE(allCount, oneCount);
+}
+
+void TestSolver::wholeBodyTargetsSettleWithinTheBudget()
+{
+    // the first 40 targets of bench_reach on the kid, half of them two to three body heights
+    // away: each solve ends before its 200 iterations, with no level worse than at the start.
+    // Fails with Newton's steps clamped onto the joint limits (target 1 spends the budget) and,
+    // with them shortened onto the first limit, while the multipliers counted the joints held
+    // on a limit (target 9)
+    const auto model = load("kid/kid.urdf");
+    Solver solver(model);
+    const test::Humanoid robot = test::humanoids().front();
+    const auto targets = test::handTargets(*model, robot, 20, 16);
+    int settled = 0, maxIterations = 0;
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+        const test::SweepCase c = test::sweepCase(solver, *model, robot, targets[i]);
+        QVERIFY2(c.status != SolveStatus::BudgetExhausted, qPrintable(QString("target %1: %2 iterations, hand %3 m short").arg(i).arg(c.iterations).arg(c.handResidual)));
+        QVERIFY2(c.worseLevel == 0, qPrintable(QString("target %1: level %2 ended worse than it started").arg(i).arg(c.worseLevel)));
+        QVERIFY2(c.descentLevel == 0, qPrintable(QString("target %1: level %2 stopped where a step still lowers it").arg(i).arg(c.descentLevel)));
+        settled += c.settled;
+        maxIterations = std::max(maxIterations, c.iterations);
+    }
+    qInfo("%d of %zu settled (10 more iterations move no joint by 1e-9 rad); at most %d iterations", settled, targets.size(), maxIterations);
 }
 
 void TestSolver::levelStepLeavesTheLevelsAbove()
