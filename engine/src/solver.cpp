@@ -54,8 +54,9 @@
 // levels above, and the nudge is kept (and the solve goes on) when the level falls by more than
 // a relative 1e-9 — a deterministic restart confined to what the first-order model cannot see.
 //
-// Not solved: some whole-body stacks whose target is far out of reach still spend the budget
-// (measured by tests/bench/bench_reach; docs/developer-guide.md).
+// Not solved: about 1 % of whole-body solves toward random hand targets still spend the budget,
+// far out of reach or with the rest pose creeping along the hand's curved manifold (measured by
+// tests/bench/bench_reach; docs/developer-guide.md).
 
 #include "marionette/solver.hpp"
 
