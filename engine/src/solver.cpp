@@ -369,6 +369,13 @@ struct Solver::Workspace {
     bool higherLevelImproved(int k) const;
     void restore(const Model& model, int k, int lastGroup);
     void clampInto(Eigen::VectorXd& config) const { config = config.cwiseMax(lower).cwiseMin(upper); }
+    // whether joint i at `value` is on a limit (within kLimitSnap), and on one that a motion in
+    // the sign of `direction` pushes it beyond
+    bool onLimit(int i, double value) const { return value <= lower[i] + kLimitSnap || value >= upper[i] - kLimitSnap; }
+    bool pushedBeyond(int i, double value, double direction) const
+    {
+        return (value >= upper[i] - kLimitSnap && direction > 0.0) || (value <= lower[i] + kLimitSnap && direction < 0.0);
+    }
 };
 
 // forward kinematics at `config`, then the errors and residuals of the levels 0..lastGroup
@@ -528,7 +535,7 @@ void Solver::Workspace::restore(const Model& model, int k, int lastGroup)
     for (int sweep = 0; sweep < kRestorationSweeps && higherLevelsWorse(k, slack); ++sweep) {
         jacobians(model, k - 1);
         for (int i = 0; i < n; ++i)
-            scaleCur[i] = qTrial[i] <= lower[i] + kLimitSnap || qTrial[i] >= upper[i] - kLimitSnap ? 0.0 : scaleBase[i];
+            scaleCur[i] = onLimit(i, qTrial[i]) ? 0.0 : scaleBase[i];
         js.topRows(m).noalias() = jraw.topRows(m) * scaleCur.asDiagonal();
         const auto c = js.topRows(m);
         g.gram.noalias() = c * c.transpose();
@@ -569,10 +576,8 @@ void Solver::Workspace::lagrangianHessian(const Model& model, int k, int lastGro
         // multiplier, and counting its gradient here would bend the Hessian's constraint term
         // (Newton's steps then converge only linearly)
         g.hz.noalias() = jraw.middleRows(m, r).transpose() * e.segment(m, r);
-        for (int i = 0; i < n; ++i) {
-            const bool pushedOut = (q[i] >= upper[i] - kLimitSnap && g.hz[i] > 0.0) || (q[i] <= lower[i] + kLimitSnap && g.hz[i] < 0.0);
-            multiplierScale[i] = scaleBase[i] == 0.0 || pushedOut || (held[i] != 0.0 && (q[i] >= upper[i] - kLimitSnap || q[i] <= lower[i] + kLimitSnap)) ? 0.0 : 1.0;
-        }
+        for (int i = 0; i < n; ++i)
+            multiplierScale[i] = scaleBase[i] == 0.0 || pushedBeyond(i, q[i], g.hz[i]) || (held[i] != 0.0 && onLimit(i, q[i])) ? 0.0 : 1.0;
         js.topRows(m).noalias() = jraw.topRows(m) * multiplierScale.asDiagonal();
         const auto c = js.topRows(m);
         g.gram.noalias() = c * c.transpose();
@@ -698,7 +703,7 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
     // off (while the free joints keep the level above at first order) loses that level at second
     // order, and its next step would put it back, in a zigzag of steps that never settles
     for (int i = 0; i < n; ++i)
-        if (held[i] != 0.0 && (config[i] <= lower[i] + kLimitSnap || config[i] >= upper[i] - kLimitSnap))
+        if (held[i] != 0.0 && onLimit(i, config[i]))
             scaleCur[i] = 0.0;
     d.setZero();
     bool clamped = false;
@@ -791,7 +796,7 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
         double ratio = 1.0;
         bool holding = false;
         for (int i = 0; i < n; ++i)
-            if (scaleCur[i] != 0.0 && ((config[i] >= upper[i] - kLimitSnap && step[i] > 0.0) || (config[i] <= lower[i] + kLimitSnap && step[i] < 0.0))) {
+            if (scaleCur[i] != 0.0 && pushedBeyond(i, config[i], step[i])) {
                 d[i] = std::clamp(config[i] + step[i], lower[i], upper[i]) - config[i];
                 scaleCur[i] = 0.0;
                 holding = true;
@@ -812,7 +817,7 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
             if (target > upper[i] || target < lower[i]) {
                 // a joint within kLimitSnap of its limit counts as on it: a step shortened onto a
                 // limit may stop a rounding error short of it
-                if (g.usedNewton && config[i] > lower[i] + kLimitSnap && config[i] < upper[i] - kLimitSnap) {
+                if (g.usedNewton && !onLimit(i, config[i])) {
                     // projected Newton (Bertsekas 1982), when the shortened step is no descent
                     // step: a joint that would overshoot is put onto its limit by the line
                     // search's projection
@@ -827,9 +832,7 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
         }
         if (!violated) {
             if (ratio < 1.0) {
-                step -= d;
-                step *= ratio;
-                step += d;
+                step = d + ratio * (step - d);
                 g.modelGain *= ratio * (2.0 - ratio); // the quadratic model along the shortened step
             }
             return clamped;
@@ -1144,13 +1147,9 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                 w.q = w.qTrial;
                 // the joints this step left on a limit it pushed them to (clamped, or the one that
                 // shortened Newton's step)
-                for (int i = 0; i < w.n; ++i) {
-                    if (w.scaleBase[i] == 0.0)
-                        continue;
-                    const bool pushed = w.stepScale[i] == 0.0;
-                    if ((w.q[i] <= w.lower[i] + kLimitSnap && (pushed || w.dq[i] < 0.0)) || (w.q[i] >= w.upper[i] - kLimitSnap && (pushed || w.dq[i] > 0.0)))
+                for (int i = 0; i < w.n; ++i)
+                    if (w.scaleBase[i] != 0.0 && ((w.stepScale[i] == 0.0 && w.onLimit(i, w.q[i])) || w.pushedBeyond(i, w.q[i], w.dq[i])))
                         w.held[i] = 1.0;
-                }
             } else if (worthStep)
                 w.evaluate(model, w.q, lastGroup);
             group.ref = group.residual;
