@@ -10,6 +10,10 @@
 
 #include <iostream>
 
+#ifdef MARIONETTE_HAVE_MESHES
+#include <marionette/render/meshpoints.hpp>
+#endif
+
 namespace marionette::cli {
 
 int runRetarget(const Arguments& args)
@@ -58,7 +62,13 @@ int runRetarget(const Arguments& args)
             std::cerr << "\rkeys re-solved: " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
             return true;
         },
-        &target->setup.roles);
+        &target->setup.roles,
+#ifdef MARIONETTE_HAVE_MESHES
+        render::meshPointsReader()
+#else
+        MeshPointsReader{}
+#endif
+    );
     if (!project) {
         const Error& error = project.error();
         std::cerr << command << ": " << (error.file.empty() ? source->path + ": " : std::string()) << error.message() << "\n";

@@ -2,6 +2,10 @@
 
 #include "marionette/retarget.hpp"
 
+#include "marionette/bake.hpp"
+#include "marionette/collision.hpp"
+#include "marionette/evaluate.hpp"
+#include "marionette/feasibility.hpp"
 #include "marionette/kinematics.hpp"
 #include "marionette/motion.hpp"
 #include "marionette/roles.hpp"
@@ -12,7 +16,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -45,7 +51,7 @@ struct LinkMap {
 
 Result<Project> retargetProject(const Project& source, const Model& sourceModel, const std::shared_ptr<const Model>& targetPointer,
                                 const std::string& urdfPath, const std::string& projectPath, RetargetReport* reportOut, double tolerance,
-                                const ReuseProgress& progress, const RobotRoles* targetRoles)
+                                const ReuseProgress& progress, const RobotRoles* targetRoles, const MeshPointsReader& readMesh)
 {
     const Model& target = *targetPointer;
     RetargetReport report;
@@ -125,6 +131,9 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
     const Eigen::VectorXd targetZero = target.clamp(Eigen::VectorXd::Zero(target.dofCount()));
     TaskStack& stack = project.stack.stack; // starts with the target's loop closures
     std::vector<const Task*> sourceOf(stack.tasks.size(), nullptr);
+    // joints that move the body the same way, and the sign their values carry over with
+    const std::vector<JointMatch> joints = matchJoints(sourceModel, sr, target, tr);
+    std::map<std::string, double> jointSign; // per mapped joint task, by id
     for (const Task& task : source.stack.stack.tasks) {
         Task mapped = task;
         mapped.base = 0; // joint tasks: no link of the source robot
@@ -136,25 +145,42 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
             continue;
         case TaskSubject::AllJoints: {
             mapped.restPose = targetZero;
-            int copied = 0;
-            for (int d = 0; d < sourceModel.dofCount(); ++d)
-                if (const int dof = target.findDof(sourceModel.joints[sourceModel.dofJoints[d]].name); dof >= 0) {
-                    mapped.restPose[dof] = task.restPose[d];
-                    ++copied;
+            mapped.restWeights.resize(0);
+            const bool weighted = task.restWeights.size() == task.restPose.size();
+            if (weighted)
+                mapped.restWeights = Eigen::VectorXd::Ones(target.dofCount());
+            int byName = 0, byPlace = 0, turned = 0;
+            for (int d = 0; d < sourceModel.dofCount() && d < task.restPose.size(); ++d)
+                if (const JointMatch& match = joints[d]; match.dof >= 0) {
+                    mapped.restPose[match.dof] = match.sign * task.restPose[d];
+                    if (weighted)
+                        mapped.restWeights[match.dof] = task.restWeights[d];
+                    ++(match.byName ? byName : byPlace);
+                    turned += match.sign < 0.0 ? 1 : 0;
                 }
             mapped.restPose = target.clamp(mapped.restPose);
-            report.tasks.emplace_back(task.id, "posture: the target's zero pose" +
-                                                   (copied ? " with " + std::to_string(copied) + " joint(s) of the same name" : std::string()));
+            std::string what = "posture: the target's zero pose";
+            if (byName + byPlace > 0) {
+                what += " with the source's rest values of " + std::to_string(byName + byPlace) + " joint(s) that move the body the same way (" +
+                        std::to_string(byName) + " by name, " + std::to_string(byPlace) + " by limb, axis and place";
+                if (turned)
+                    what += ", " + std::to_string(turned) + " turning the other way";
+                what += ")";
+            }
+            report.tasks.emplace_back(task.id, what);
             break;
         }
         case TaskSubject::Joint: {
             const std::string joint = sourceModel.joints[sourceModel.dofJoints[task.dof]].name;
-            mapped.dof = target.findDof(joint);
+            const JointMatch& match = joints[task.dof];
+            mapped.dof = match.dof;
             if (mapped.dof < 0) {
-                report.dropped.push_back("task '" + task.id + "': the target robot has no joint '" + joint + "'");
+                report.dropped.push_back("task '" + task.id + "': no joint of the target robot moves the body as '" + joint + "' does");
                 continue;
             }
-            report.tasks.emplace_back(task.id, "joint " + joint);
+            jointSign[mapped.id] = match.sign;
+            const std::string name = target.joints[target.dofJoints[mapped.dof]].name;
+            report.tasks.emplace_back(task.id, "joint " + name + (name != joint ? " (for " + joint + ")" : "") + (match.sign < 0.0 ? ", turning the other way" : ""));
             break;
         }
         case TaskSubject::Link:
@@ -242,13 +268,43 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
         }
         if (parts & TargetDirection)
             to.direction = Eigen::Quaterniond::FromTwoVectors(s0->second.direction, from.direction) * t0->second.direction;
-        if (parts & TargetValue)
-            to.value = from.value;
+        if (parts & TargetValue) {
+            const auto sign = jointSign.find(mappedTask.id);
+            to.value = (sign != jointSign.end() ? sign->second : 1.0) * from.value;
+        }
         return to;
     };
     for (std::size_t t = 0; t < stack.tasks.size(); ++t)
         if (sourceOf[t])
             applyTarget(carry(*sourceOf[t], stack.tasks[t], targetOf(*sourceOf[t])), stack.tasks[t]);
+
+    // Link pairs in contact at the rest pose carried over are not checked, as MoveIt's setup leaves
+    // out the pairs in contact at a robot's default pose: convex hulls of links that sit against
+    // each other overlap there (iCub's thighs and pelvis once its hips bend as the kid's rest pose
+    // has them, by 0.5 mm), and every frame of every clip would report them.
+    {
+        Eigen::VectorXd rest = targetZero;
+        for (const Task& task : stack.tasks)
+            if (task.kind == TaskKind::Posture && task.restPose.size() == rest.size())
+                rest = task.restPose;
+        CollisionBuildOptions options;
+        options.readMesh = readMesh;
+        options.samples = 0;
+        std::vector<Warning> warnings;
+        if (auto collision = projectCollisionModel(project, target, projectPath, options, warnings)) {
+            KinematicsData data(target);
+            CollisionData workspace(*collision);
+            forwardKinematics(target, data, rest);
+            placeShapes(*collision, data, workspace);
+            for (const CollisionPair& pair : collision->pairs)
+                if (checked(pair.state) && linksInContact(*collision, workspace, pair.first, pair.second)) {
+                    const std::string& a = target.links[pair.first].name;
+                    const std::string& b = target.links[pair.second].name;
+                    project.collision.pairs.push_back({a, b, false});
+                    report.restContacts.push_back(a + " / " + b);
+                }
+        }
+    }
 
     // every key re-solved on the target, from the key before
     Solver solver(targetPointer);
@@ -259,10 +315,65 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
     int totalKeys = 0;
     for (const Clip& clip : source.clips)
         totalKeys += int(clip.keyframes.size());
+    // A key is solved from the key before. Where a target stays out of reach, the solve may have
+    // stopped at a local optimum the arm cannot leave (iCub's straight arm on its elbow limit, the
+    // bent arm that reaches lying past a turn of the shoulder), so the key is solved again from
+    // other seeds, which change only the joints that move the tasks out of reach: the next key's
+    // pose (a second pass, backwards), the source's own pose at that key, carried joint by joint,
+    // and a few random poses near the rest pose (a fixed random sequence, so that a retarget is
+    // reproducible). The pose that is best by the priorities (level by level, the first that
+    // differs deciding) is kept. A key within reach keeps the pose solved from the key before,
+    // whatever the rest pose would prefer: the limbs stay on one branch.
+    std::mt19937 random(20261224);
+    auto better = [](const SolveResult& a, const SolveResult& b) {
+        std::map<int, double> levelsA, levelsB;
+        for (const TaskReport& task : a.tasks)
+            levelsA[task.level] += task.residual * task.residual;
+        for (const TaskReport& task : b.tasks)
+            levelsB[task.level] += task.residual * task.residual;
+        for (const auto& [level, value] : levelsA) {
+            const double other = levelsB[level];
+            if (std::abs(value - other) > 1e-12 + 1e-6 * std::max(value, other))
+                return value < other;
+        }
+        return false;
+    };
+    auto unmetIn = [&](const TaskStack& keyed, const SolveResult& solved) {
+        for (const TaskReport& task : solved.tasks)
+            if (const Task* kept = keyed.find(task.id);
+                kept && kept->kind != TaskKind::Posture && kept->kind != TaskKind::LoopClosure && task.residual > tolerance)
+                return true;
+        return false;
+    };
+    // the joints that move the tasks a solve leaves out of reach: those between each task's base and
+    // its link (all of them for the centre of mass); the others keep the pose they were solved to
+    auto unmetLimbs = [&](const TaskStack& keyed, const SolveResult& solved) {
+        std::vector<bool> limb(target.dofCount(), false);
+        for (const TaskReport& report : solved.tasks) {
+            const Task* task = keyed.find(report.id);
+            if (!task || task->kind == TaskKind::Posture || task->kind == TaskKind::LoopClosure || report.residual <= tolerance)
+                continue;
+            for (int d = 0; d < target.dofCount(); ++d) {
+                const int child = target.joints[target.dofJoints[d]].childLink;
+                const bool moves = task->link < 0 || target.isAncestorOrSelf(child, task->link) != target.isAncestorOrSelf(child, task->base);
+                limb[d] = limb[d] || moves;
+            }
+        }
+        return limb;
+    };
+    constexpr int kRestarts = 8;
+    constexpr int kSegmentProbes = 8; // a task-space segment is tried at 7 times between its keys
+    constexpr int kVerifyRounds = 3;
+    constexpr double kJumpFactor = 4.0;
+    constexpr int kContinuationSteps = 8; // solves from one key to the next, the last at the key
+    constexpr double kRestartSpread = 0.6; // rad (or m) about the rest pose, inside the limits
     for (const Clip& clip : source.clips) {
         Clip mapped = clip;
         mapped.keyframes.clear();
         TaskStack sourceStack = source.stack.stack;
+        std::vector<TaskStack> keyedStacks;
+        std::vector<SolveResult> solves;
+        TaskStack walk = stack;
         Eigen::VectorXd seed = targetZero;
         for (const Keyframe& key : clip.keyframes) {
             applyKeyframes(clip, key.time, source.stack.stack, sourceStack);
@@ -289,26 +400,168 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
             out.activeTasks.assign(active.begin(), active.end());
             for (Task& task : keyed.tasks)
                 task.enabled = active.count(task.id) > 0;
+            // continuation: the targets walked from the key before to this one in small steps, each
+            // solved from the last, so that the key's pose lies on the branch the frames between
+            // the keys follow (one solve from the key before may end on another: the arm raised
+            // sideways instead of forwards, and the frames between would switch from one to the other)
+            if (!mapped.keyframes.empty()) {
+                mapped.keyframes.push_back(out);
+                const double before = mapped.keyframes[mapped.keyframes.size() - 2].time;
+                for (int step = 1; step < kContinuationSteps; ++step) {
+                    applyKeyframes(mapped, before + (key.time - before) * step / kContinuationSteps, stack, walk);
+                    if (auto walked = solver.solve(walk, seed, project.stack.options))
+                        seed = walked->q;
+                }
+                mapped.keyframes.pop_back();
+            }
             auto solved = solver.solve(keyed, seed, project.stack.options);
             if (!solved)
                 return Error{"", "clip '" + clip.id + "', key '" + key.id + "'", solved.error().message()};
-            out.q = solved->q;
-            seed = solved->q;
-            // targets out of reach: listed, and moved to where the robot gets
-            const auto reached = targetsAt(target, keyed, solved->q);
-            for (const TaskReport& task : solved->tasks) {
-                const Task* kept = keyed.find(task.id);
-                if (!kept || kept->kind == TaskKind::Posture || kept->kind == TaskKind::LoopClosure || task.residual <= tolerance)
-                    continue;
-                report.unmet.push_back({clip.id, key.id, key.time, task.id, task.residual});
-                if (const auto found = reached.find(task.id); found != reached.end())
-                    out.targets[task.id] = found->second;
+            SolveResult best = std::move(solved.value());
+            const std::vector<bool> limb = unmetLimbs(keyed, best);
+            if (std::find(limb.begin(), limb.end(), true) != limb.end()) {
+                // the source's own pose at the key, joint by joint where the joints correspond:
+                // the same branch of each limb as the source took (the elbow bent the same way)
+                Eigen::VectorXd start = best.q;
+                for (int d = 0; d < int(joints.size()) && d < key.q.size(); ++d)
+                    if (joints[d].dof >= 0 && limb[joints[d].dof])
+                        start[joints[d].dof] = joints[d].sign * key.q[d];
+                auto again = solver.solve(keyed, target.clamp(start), project.stack.options);
+                if (again && better(*again, best))
+                    best = std::move(again.value());
+                std::uniform_real_distribution<double> spread(-kRestartSpread, kRestartSpread);
+                for (int restart = 0; restart < kRestarts && unmetIn(keyed, best); ++restart) {
+                    start = best.q;
+                    for (int d = 0; d < start.size(); ++d)
+                        if (limb[d])
+                            start[d] = targetZero[d] + spread(random);
+                    again = solver.solve(keyed, target.clamp(start), project.stack.options);
+                    if (again && better(*again, best))
+                        best = std::move(again.value());
+                }
             }
+            seed = best.q;
+            keyedStacks.push_back(std::move(keyed));
+            solves.push_back(std::move(best));
             mapped.keyframes.push_back(std::move(out));
             ++report.keys;
             if (progress && !progress(report.keys, totalKeys))
                 return Error{"", "", "retargeting cancelled"};
         }
+        // backwards: a key still out of reach tries the next key's pose
+        for (int k = int(solves.size()) - 2; k >= 0; --k) {
+            if (!unmetIn(keyedStacks[k], solves[k]))
+                continue;
+            const std::vector<bool> limb = unmetLimbs(keyedStacks[k], solves[k]);
+            Eigen::VectorXd start = solves[k].q;
+            for (int d = 0; d < start.size(); ++d)
+                if (limb[d])
+                    start[d] = solves[k + 1].q[d];
+            auto again = solver.solve(keyedStacks[k], start, project.stack.options);
+            if (again && better(*again, solves[k]))
+                solves[k] = std::move(again.value());
+        }
+        for (std::size_t k = 0; k < solves.size(); ++k) {
+            Keyframe& out = mapped.keyframes[k];
+            const TaskStack& keyed = keyedStacks[k];
+            out.q = solves[k].q;
+            // the rest pose keyed to the key's pose: between two keys the rest pose is their
+            // joint-space blend, so the frames there resolve the redundancy as the keys do (an arm
+            // raised overhead stays raised the way both keys raise it, where the one rest pose of
+            // the source would have it switch, between two frames, to the other way up)
+            for (const Task& task : keyed.tasks)
+                if (task.kind == TaskKind::Posture)
+                    out.targets[task.id].restPose = out.q;
+            // targets out of reach: listed, and moved to where the robot gets
+            const auto reached = targetsAt(target, keyed, out.q);
+            for (const TaskReport& task : solves[k].tasks) {
+                const Task* kept = keyed.find(task.id);
+                if (!kept || kept->kind == TaskKind::Posture || kept->kind == TaskKind::LoopClosure || task.residual <= tolerance)
+                    continue;
+                report.unmet.push_back({clip.id, out.id, out.time, task.id, task.residual});
+                if (const auto found = reached.find(task.id); found != reached.end())
+                    out.targets[task.id] = found->second;
+            }
+        }
+        // segments whose targets leave the reach between the keys play in joint space
+        project.stack.stack = stack;
+        ClipEvaluation evaluation;
+        const SolveFunction solve = solverFunction(solver);
+        const double reach = std::max(project.stack.options.tolerance, 1e-9);
+        for (std::size_t k = 0; k + 1 < mapped.keyframes.size(); ++k) {
+            Keyframe& from = mapped.keyframes[k];
+            const Keyframe& to = mapped.keyframes[k + 1];
+            if (from.space != InterpolationSpace::Task)
+                continue;
+            JointSpaceSegment worst{clip.id, from.id, to.id, from.time, to.time, "", 0.0, 0.0, "out of reach"};
+            for (int j = 1; j < kSegmentProbes; ++j) {
+                const double time = from.time + (to.time - from.time) * j / kSegmentProbes;
+                if (auto error = evaluateClip(project, target, mapped, time, solve, evaluation))
+                    return Error{"", "clip '" + clip.id + "' at " + formatFixed(time) + " s", error->reason};
+                if (!evaluation.solve)
+                    continue;
+                for (const TaskReport& task : evaluation.solve->tasks) {
+                    const Task* kept = evaluation.stack.find(task.id);
+                    if (kept && kept->kind != TaskKind::Posture && kept->kind != TaskKind::LoopClosure && task.residual > reach &&
+                        task.residual > worst.value)
+                        worst = {clip.id, from.id, to.id, from.time, to.time, task.id, task.residual, time, "out of reach"};
+                }
+            }
+            if (!worst.subject.empty()) {
+                from.space = InterpolationSpace::Joint;
+                report.jointSegments.push_back(worst);
+            }
+        }
+        // a joint-space segment eases through its keys (minimum jerk) where the smooth curve through
+        // them would swing a joint past its limits
+        auto easeJointSegments = [&] {
+            for (std::size_t k = 0; k + 1 < mapped.keyframes.size(); ++k) {
+                Keyframe& from = mapped.keyframes[k];
+                if (from.space != InterpolationSpace::Joint || from.interpolation != Interpolation::Smooth)
+                    continue;
+                const double length = mapped.keyframes[k + 1].time - from.time;
+                for (int j = 1; j < 4 * kSegmentProbes; ++j) {
+                    sampleJointSpace(mapped, from.time + length * j / (4 * kSegmentProbes), evaluation.q);
+                    if ((evaluation.q - target.clamp(evaluation.q)).lpNorm<Eigen::Infinity>() > 0.0) {
+                        from.interpolation = Interpolation::MinimumJerk;
+                        break;
+                    }
+                }
+            }
+        };
+        // A task-space segment whose baked frames jump (the closest pose switching between two
+        // branches of a limb from one frame to the next: a joint's velocity or acceleration
+        // kJumpFactor times its limit, which no slower timing would bring within it) also plays in
+        // joint space; the clip is baked again after each round
+        for (int round = 0; round < kVerifyRounds; ++round) {
+            easeJointSegments();
+            auto baked = bakeClip(project, target, mapped, solve, BakeOptions{});
+            if (!baked)
+                return Error{"", "clip '" + clip.id + "'", baked.error().message()};
+            const FeasibilityReport check = checkFeasibility(project, target, baked.value());
+            bool switched = false;
+            for (const Violation& violation : check.violations) {
+                const bool jump = (violation.kind == ViolationKind::VelocityLimit || violation.kind == ViolationKind::AccelerationLimit) &&
+                                  std::abs(violation.worstValue) > kJumpFactor * violation.limit;
+                if (!jump)
+                    continue;
+                // playback to clip time (the clip's speed; the ends' easing shifts it by less than a frame here)
+                const double at = violation.worstTime * mapped.speed;
+                for (std::size_t k = 0; k + 1 < mapped.keyframes.size(); ++k) {
+                    Keyframe& from = mapped.keyframes[k];
+                    const Keyframe& to = mapped.keyframes[k + 1];
+                    if (from.space != InterpolationSpace::Task || at < from.time || at > to.time)
+                        continue;
+                    from.space = InterpolationSpace::Joint;
+                    report.jointSegments.push_back(
+                        {clip.id, from.id, to.id, from.time, to.time, violation.subject, violation.worstValue, at, std::string(toString(violation.kind))});
+                    switched = true;
+                }
+            }
+            if (!switched)
+                break;
+        }
+        easeJointSegments();
         project.clips.push_back(std::move(mapped));
     }
     if (reportOut)
@@ -328,10 +581,23 @@ std::string retargetReportText(const RetargetReport& report)
         text << "task " << id << ": " << what << "\n";
     for (const std::string& note : report.dropped)
         text << "dropped: " << note << "\n";
-    text << "keys re-solved: " << report.keys << ", targets out of reach: " << report.unmet.size() << "\n";
+    for (const std::string& pair : report.restContacts)
+        text << "collision pair " << pair << ": in contact at the rest pose, not checked\n";
+    text << "keys re-solved: " << report.keys << ", targets out of reach: " << report.unmet.size()
+         << ", segments played in joint space: " << report.jointSegments.size() << "\n";
     for (const UnmetTarget& unmet : report.unmet)
         text << "  clip " << unmet.clip << " key " << unmet.key << " at " << formatFixed(unmet.time) << " s: " << unmet.task << " misses by "
              << formatFixed(unmet.residual) << " (m or rad), kept at the closest reachable pose\n";
+    for (const JointSpaceSegment& segment : report.jointSegments) {
+        text << "  clip " << segment.clip << " from key " << segment.fromKey << " to " << segment.toKey << " (" << formatFixed(segment.from) << " s to "
+             << formatFixed(segment.to) << " s): ";
+        if (segment.why == "out of reach")
+            text << segment.subject << " leaves the reach by up to " << formatFixed(segment.value) << " (m or rad) at " << formatFixed(segment.at) << " s";
+        else
+            text << segment.subject << " jumps between two frames in task space (" << segment.why << ", " << formatFixed(segment.value) << " at "
+                 << formatFixed(segment.at) << " s)";
+        text << ", played in joint space between the keys' poses\n";
+    }
     return text.str();
 }
 
@@ -344,6 +610,17 @@ json retargetReportJson(const RetargetReport& report)
         tasks[id] = what;
     for (const UnmetTarget& u : report.unmet)
         unmet.push_back({{"clip", u.clip}, {"key", u.key}, {"time_s", u.time}, {"task", u.task}, {"residual", u.residual}});
+    json segments = json::array();
+    for (const JointSpaceSegment& g : report.jointSegments)
+        segments.push_back({{"clip", g.clip},
+                            {"from_key", g.fromKey},
+                            {"to_key", g.toKey},
+                            {"from_s", g.from},
+                            {"to_s", g.to},
+                            {"why", g.why},
+                            {"subject", g.subject},
+                            {"value", g.value},
+                            {"at_s", g.at}});
     return {{"links", links},
             {"tasks", tasks},
             {"dropped", report.dropped},
@@ -353,7 +630,9 @@ json retargetReportJson(const RetargetReport& report)
             {"source_arm_m", report.sourceArm},
             {"target_arm_m", report.targetArm},
             {"keys", report.keys},
-            {"unmet", unmet}};
+            {"unmet", unmet},
+            {"joint_space_segments", segments},
+            {"rest_contacts", report.restContacts}};
 }
 
 } // namespace marionette

@@ -18,6 +18,7 @@
 // the feet's spacing. Every key is re-solved on the new robot from the key before; a target it
 // cannot reach is replaced by what it reaches (the closest pose), and listed.
 
+#include "marionette/collision.hpp"
 #include "marionette/model.hpp"
 #include "marionette/project.hpp"
 #include "marionette/result.hpp"
@@ -39,6 +40,20 @@ struct UnmetTarget {
     double residual = 0.0; // m or rad (mixed for poses): how far the closest reachable pose is
 };
 
+// A task-space segment the target robot cannot follow, played in joint space between its keys'
+// poses instead: a target between its keys lies out of reach (where the closest reachable pose may
+// switch from one branch of a limb to another between two frames), or its baked frames jump past a
+// joint's position, velocity or acceleration limit.
+struct JointSpaceSegment {
+    std::string clip;
+    std::string fromKey, toKey;
+    double from = 0.0, to = 0.0; // s, clip time
+    std::string subject;         // the task out of reach, or the joint that jumps
+    double value = 0.0;          // by how much the task misses (m or rad, mixed for poses), or the joint's worst value (its limit's unit)
+    double at = 0.0;             // s, clip time of the worst frame
+    std::string why;             // "out of reach", or the kind of limit the jump breaks
+};
+
 struct RetargetReport {
     std::vector<std::pair<std::string, std::string>> links; // source link → target link, by role or name
     std::vector<std::pair<std::string, std::string>> tasks; // task id → what became of it
@@ -47,6 +62,9 @@ struct RetargetReport {
     double sourceArm = 0.0, targetArm = 0.0, armScale = 1.0; // m, m, ratio
     int keys = 0;
     std::vector<UnmetTarget> unmet;
+    std::vector<JointSpaceSegment> jointSegments;
+    // link pairs ("a / b") in contact at the target's rest pose, which the project leaves unchecked
+    std::vector<std::string> restContacts;
 };
 
 // The project for the robot at `urdfPath`, to be saved at `projectPath`. `tolerance` (m or rad):
@@ -55,10 +73,12 @@ struct RetargetReport {
 // given, is called after each key with (keys done, keys in all); answering false cancels.
 // The roles (roles.hpp) are the robot setup's: the source project's saved roles when it has them,
 // and `targetRoles` for the target (its setup's, with an SRDF's roles applied), detected when null.
+// `readMesh` reads the target's mesh files for its collision model (STL is read without it).
 using ReuseProgress = std::function<bool(int done, int total)>;
 Result<Project> retargetProject(const Project& source, const Model& sourceModel, const std::shared_ptr<const Model>& target,
                                 const std::string& urdfPath, const std::string& projectPath, RetargetReport* report = nullptr,
-                                double tolerance = 1e-3, const ReuseProgress& progress = {}, const RobotRoles* targetRoles = nullptr);
+                                double tolerance = 1e-3, const ReuseProgress& progress = {}, const RobotRoles* targetRoles = nullptr,
+                                const MeshPointsReader& readMesh = {});
 
 std::string retargetReportText(const RetargetReport& report);
 nlohmann::json retargetReportJson(const RetargetReport& report);

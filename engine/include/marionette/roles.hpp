@@ -33,10 +33,10 @@ BodyRoles bodyRoles(const Model& model, const Srdf* srdf = nullptr);
 // A project's saved roles (its robot setup, as the user left it), else the ones the setup finds.
 BodyRoles bodyRoles(const Model& model, const Project& project);
 
-// The robot's proportions at its zero pose (clamped into the limits), m: the height of the hips
-// (the first links below the feet's common ancestor) above the soles, averaged over both legs,
-// and an arm's reach (the segments below the shoulder, summed), averaged over both arms.
-// 0 when the roles are missing.
+// The robot's proportions, m: the height of the hips (the first links below the feet's common
+// ancestor) above the soles at the zero pose (clamped into the limits), averaged over both legs,
+// and an arm's reach (from the shoulder to the hand, the arm as straight as its limits allow),
+// averaged over both arms. 0 when the roles are missing.
 double legLength(const Model& model, const BodyRoles& roles);
 double armReach(const Model& model, const BodyRoles& roles);
 
@@ -46,5 +46,21 @@ int shoulderOf(const Model& model, const BodyRoles& roles, int hand);
 
 // Links from the root to `link`, both included.
 std::vector<int> pathFromRoot(const Model& model, int link);
+
+// A source joint's counterpart on another humanoid, and how its values carry over.
+struct JointMatch {
+    int dof = -1;       // the target's degree of freedom, -1 when none corresponds
+    double sign = 1.0;  // -1 where the target turns the other way about the same axis
+    bool byName = false; // matched by name (else by limb, axis and order)
+};
+
+// The joints of two humanoids that move the body the same way. Each joint's axis is seen in its
+// robot's left sole frame at the zero pose (forward, left, up on every humanoid) and classed as
+// roll, pitch or yaw when it lies within 30° of x, y or z; its limb is the set of roles (feet,
+// hands, head) it moves. A source joint matches the target joint of the same name when their axes
+// share a class, else the target joint of the same limb and class at the same place in the chain
+// (the second pitch joint of the left leg is the knee on both); the sign says whether the axes
+// point the same way. One entry per source degree of freedom.
+std::vector<JointMatch> matchJoints(const Model& source, const BodyRoles& sourceRoles, const Model& target, const BodyRoles& targetRoles);
 
 } // namespace marionette

@@ -7,6 +7,7 @@
 #include <marionette/bvh.hpp>
 #include <marionette/import.hpp>
 #include <marionette/mocap.hpp>
+#include <marionette/render/meshpoints.hpp>
 #include <marionette/retarget.hpp>
 #include <marionette/setup.hpp>
 #include <marionette/srdf.hpp>
@@ -165,7 +166,8 @@ QString retargetInteractively(QWidget* parent, const Document& current, const QS
                                                     applySrdfRoles(*loaded->model, srdf.value(), roles);
                                                 }
                                                 RetargetReport report;
-                                                auto project = retargetProject(source, *sourceModel, loaded->model, urdf, out, &report, 1e-3, progress, &roles);
+                                                auto project = retargetProject(source, *sourceModel, loaded->model, urdf, out, &report, 1e-3, progress, &roles,
+                                                                               render::meshPointsReader());
                                                 if (!project)
                                                     return {project.error(), {}};
                                                 if (auto error = saveProject(out, *loaded->model, project.value()))
