@@ -26,13 +26,15 @@ private slots:
     void badInputExitsTwo_data();
     void badInputExitsTwo();
     void retargetTakesTheTargetsSrdf();
+    void retargetedSamplesPassCheck_data();
+    void retargetedSamplesPassCheck();
 };
 
 namespace {
 
 using Run = marionette::test::CliRun;
 
-Run cli(const QStringList& arguments) { return marionette::test::runCli(arguments); }
+Run cli(const QStringList& arguments, const QByteArray& input = {}, int timeoutMs = 120000) { return marionette::test::runCli(arguments, input, timeoutMs); }
 
 QString sample(const char* name) { return test::robotsDir() + "/../resources/projects/" + name; }
 
@@ -216,6 +218,36 @@ void TestCliMotion::retargetTakesTheTargetsSrdf()
     QCOMPARE(missing.exitCode, 2);
     QVERIFY2(QString::fromUtf8(missing.err).contains("none.srdf"), missing.err.constData());
     QVERIFY(!QFile::exists(dir.filePath("out.marionette")));
+}
+
+void TestCliMotion::retargetedSamplesPassCheck_data()
+{
+    QTest::addColumn<QString>("project");
+    QTest::addColumn<QString>("robot");
+    for (const char* project : {"kid_hug", "kid_kick", "kid_squat", "kid_wave"})
+        for (const auto& [name, urdf] : {std::pair{"wolfgang", "wolfgang/wolfgang_description/urdf/robot.urdf"},
+                                         std::pair{"icub", "icub/example-robot-data/robots/icub_description/robots/icub.urdf"}})
+            QTest::addRow("%s on %s", project, name) << QString(project) << QString(urdf);
+}
+
+void TestCliMotion::retargetedSamplesPassCheck()
+{
+    // every sample carried over to each humanoid in ../shared/robots is feasible there, its
+    // self-collisions included, as the user runs it: retarget, then check
+    QFETCH(QString, project);
+    QFETCH(QString, robot);
+    if (!test::haveSharedRobots()) {
+        if (qEnvironmentVariable("CI") == "true")
+            QFAIL("../shared/robots is missing");
+        QSKIP("../shared/robots is absent");
+    }
+    QTemporaryDir dir;
+    const QString out = dir.filePath("retargeted.marionette");
+    const Run retarget = cli({"retarget", sample(qPrintable(project + ".marionette")), "--robot", QString::fromStdString(test::sharedRobotPath(robot)), "-o", out});
+    QVERIFY2(retarget.exitCode == 0, retarget.err.constData());
+    const Run check = cli({"check", out}, {}, 600000);
+    QVERIFY2(check.exitCode == 0, (check.out + check.err).constData());
+    QVERIFY(QString::fromUtf8(check.out).contains(": feasible"));
 }
 
 QTEST_GUILESS_MAIN(TestCliMotion)

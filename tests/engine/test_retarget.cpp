@@ -1,16 +1,22 @@
 // Retargeting: each humanoid sample project carried over to the humanoids in ../shared/robots,
-// checked by forward kinematics of both bakes: the feet stay pinned where the source's were and
-// the hand paths, normalised by arm reach, stay within 20 % of the source's; the roles found.
+// checked by forward kinematics of both bakes: the feet stay pinned where the source's were, the
+// hand paths, normalised by arm reach, stay within 20 % of the source's where the target follows
+// them in task space, and the clip is feasible (limits, balance, residuals); the roles found, and
+// the joints matched across robots by the way they move the body.
 
 #include "testsupport.hpp"
 
 #include <marionette/bake.hpp>
+#include <marionette/feasibility.hpp>
 #include <marionette/kinematics.hpp>
 #include <marionette/project.hpp>
 #include <marionette/retarget.hpp>
 #include <marionette/roles.hpp>
 #include <marionette/solver.hpp>
 #include <marionette/urdf.hpp>
+
+#include <random>
+#include <set>
 
 #include <QProcessEnvironment>
 #include <QtTest>
@@ -27,6 +33,9 @@ private slots:
     void samplesOnOtherHumanoids_data();
     void samplesOnOtherHumanoids();
     void armIsNotRetargeted();
+    void jointsMatchByHowTheyMove_data();
+    void jointsMatchByHowTheyMove();
+    void armReachIsTheStraightArm();
 };
 
 namespace {
@@ -110,7 +119,7 @@ void TestRetarget::samplesOnOtherHumanoids_data()
 {
     QTest::addColumn<QString>("sample");
     QTest::addColumn<QString>("robot");
-    for (const char* sample : {"kid_wave", "kid_kick", "kid_squat"})
+    for (const char* sample : {"kid_wave", "kid_kick", "kid_squat", "kid_hug"})
         for (const auto& [name, path] : {std::pair{"wolfgang", wolfgang}, std::pair{"icub", icub}})
             QTest::addRow("%s on %s", sample, name) << QString(sample) << QString(path);
 }
@@ -153,16 +162,41 @@ void TestRetarget::samplesOnOtherHumanoids()
         if (sourceStill)
             QVERIFY2((t.otherFoot.col(f) - t.otherFoot.col(f - 1)).norm() < 1e-3, qPrintable(QString("the other foot slides at frame %1").arg(f)));
     }
-    // hands: displacement from the first frame over arm reach, within 0.2 of the source's
-    double worst = 0.0;
+    // hands: displacement from the first frame over arm reach, within 0.2 of the source's in
+    // task-space frames, plus what the report says is out of the target's reach (iCub's shoulders
+    // cannot bring its hands to the hug's midline: its keys there miss by 78 mm). Segments the
+    // report lists as played in joint space follow the keys' poses, not the path: every one is
+    // listed, and how far their hands stray is measured (the developer guide has the figures).
+    double unmet = 0.0;
+    for (const UnmetTarget& miss : report.unmet)
+        if (miss.clip == targetClip.id)
+            unmet = std::max(unmet, miss.residual / report.targetArm);
+    double worst = 0.0, worstJoint = 0.0;
     for (int f = 0; f < sourceBaked->frameCount(); ++f)
         for (const auto& [sp, tp] : {std::pair{&s.leftHand, &t.leftHand}, std::pair{&s.rightHand, &t.rightHand}}) {
             const Eigen::Vector3d a = (sp->col(f) - sp->col(0)) / report.sourceArm;
             const Eigen::Vector3d b = (tp->col(f) - tp->col(0)) / report.targetArm;
-            worst = std::max(worst, (a - b).norm());
+            double& bound = targetBaked->spaces[f] == InterpolationSpace::Task || sourceBaked->spaces[f] == InterpolationSpace::Joint ? worst : worstJoint;
+            bound = std::max(bound, (a - b).norm());
         }
-    qInfo("%s: the hand paths differ by at most %.3g arm reach", qPrintable(sample), worst);
-    QVERIFY2(worst <= 0.2, qPrintable(QString("hand paths differ by %1 arm reach").arg(worst)));
+    qInfo("%s: the hand paths differ by at most %.3g arm reach in task space, %.3g in %zu segment(s) played in joint space", qPrintable(sample),
+          worst, worstJoint, report.jointSegments.size());
+    QVERIFY2(worst <= 0.2 + unmet, qPrintable(QString("hand paths differ by %1 arm reach, %2 out of reach").arg(worst).arg(unmet)));
+    for (std::size_t k = 0; k + 1 < targetClip.keyframes.size(); ++k) {
+        const Keyframe& key = targetClip.keyframes[k];
+        const bool listed = std::any_of(report.jointSegments.begin(), report.jointSegments.end(),
+                                        [&](const JointSpaceSegment& g) { return g.clip == targetClip.id && g.fromKey == key.id; });
+        if (key.space == InterpolationSpace::Joint && sourceClip.keyframes[k].space == InterpolationSpace::Task && !listed)
+            QFAIL(qPrintable(QString("the segment from key %1 plays in joint space, but the report does not list it").arg(QString::fromStdString(key.id))));
+    }
+
+    // the retargeted clip is feasible on the target (the self-collision check, which reads meshes,
+    // is test_cli_motion's); at 100 Hz, as 'marionette-cli check' bakes
+    options.rate = 100.0;
+    auto checked = bakeClip(project.value(), *target, targetClip, solverFunction(targetSolver), options);
+    QVERIFY(checked);
+    const FeasibilityReport feasibility = checkFeasibility(project.value(), *target, checked.value());
+    QVERIFY2(feasibility.feasible(), reportToText(feasibility).c_str());
 }
 
 void TestRetarget::armIsNotRetargeted()
@@ -177,3 +211,71 @@ void TestRetarget::armIsNotRetargeted()
 
 QTEST_GUILESS_MAIN(TestRetarget)
 #include "test_retarget.moc"
+
+void TestRetarget::jointsMatchByHowTheyMove_data()
+{
+    QTest::addColumn<QString>("robot");
+    QTest::addColumn<QString>("kidJoint");
+    QTest::addColumn<QString>("joint");
+    QTest::addColumn<double>("sign");
+    // iCub's hips and knees bend about -y where the kid's bend about +y; its ankles turn as the kid's
+    QTest::newRow("icub knee") << QString(icub) << "l_knee" << "l_knee" << -1.0;
+    QTest::newRow("icub hip pitch") << QString(icub) << "r_hip_pitch" << "r_hip_pitch" << -1.0;
+    QTest::newRow("icub ankle pitch") << QString(icub) << "l_ankle_pitch" << "l_ankle_pitch" << 1.0;
+    QTest::newRow("icub neck (by place)") << QString(icub) << "head_pitch" << "neck_pitch" << -1.0;
+    // Wolfgang names its joints otherwise, and its knees bend opposite ways on the two sides
+    QTest::newRow("wolfgang left knee") << QString(wolfgang) << "l_knee" << "LKnee" << 1.0;
+    QTest::newRow("wolfgang right knee") << QString(wolfgang) << "r_knee" << "RKnee" << -1.0;
+    QTest::newRow("wolfgang elbow") << QString(wolfgang) << "l_elbow" << "LElbow" << -1.0;
+    QTest::newRow("wolfgang head") << QString(wolfgang) << "head_yaw" << "HeadPan" << 1.0;
+}
+
+void TestRetarget::jointsMatchByHowTheyMove()
+{
+    QFETCH(QString, robot);
+    QFETCH(QString, kidJoint);
+    QFETCH(QString, joint);
+    QFETCH(double, sign);
+    if (!requireSharedRobots())
+        QSKIP("../shared/robots is absent");
+    const auto kid = loadQuietly(test::robotPath("kid/kid.urdf"));
+    const auto target = loadQuietly(test::sharedRobotPath(robot));
+    const std::vector<JointMatch> matches = matchJoints(*kid, bodyRoles(*kid), *target, bodyRoles(*target));
+    QCOMPARE(int(matches.size()), kid->dofCount());
+    const JointMatch& match = matches[kid->findDof(kidJoint.toStdString())];
+    QVERIFY2(match.dof >= 0, "no counterpart");
+    QCOMPARE(QString::fromStdString(target->joints[target->dofJoints[match.dof]].name), joint);
+    QCOMPARE(match.sign, sign);
+    // every kid joint has one, and no target joint serves two
+    std::set<int> used;
+    for (const JointMatch& m : matches) {
+        QVERIFY(m.dof >= 0);
+        QVERIFY(used.insert(m.dof).second);
+    }
+}
+
+void TestRetarget::armReachIsTheStraightArm()
+{
+    if (!requireSharedRobots())
+        QSKIP("../shared/robots is absent");
+    // iCub's arm segments sum to 0.306 m, but their sideways offsets keep the hand within 0.291 m
+    // of the shoulder: the reach is how far the hand gets, no random pose inside the limits further
+    const auto model = loadQuietly(test::sharedRobotPath(icub));
+    const BodyRoles roles = bodyRoles(*model);
+    const double reach = armReach(*model, roles);
+    KinematicsData data(*model);
+    std::mt19937 random(7);
+    double farthest = 0.0;
+    for (int sample = 0; sample < 4000; ++sample) {
+        Eigen::VectorXd q(model->dofCount());
+        for (int d = 0; d < q.size(); ++d) {
+            const JointLimits& limits = model->joints[model->dofJoints[d]].limits;
+            q[d] = std::uniform_real_distribution<double>(std::max(limits.lower, -M_PI), std::min(limits.upper, M_PI))(random);
+        }
+        forwardKinematics(*model, data, q);
+        for (const int hand : {roles.leftHand, roles.rightHand})
+            farthest = std::max(farthest, (data.linkInRoot[hand].translation() - data.linkInRoot[shoulderOf(*model, roles, hand)].translation()).norm());
+    }
+    QVERIFY2(farthest <= reach + 1e-3, qPrintable(QString("a pose reaches %1 m, the reach is %2 m").arg(farthest).arg(reach)));
+    QVERIFY2(reach <= farthest + 0.005, qPrintable(QString("the reach %1 m is beyond the farthest sampled %2 m").arg(reach).arg(farthest)));
+}
