@@ -240,6 +240,7 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
     baked.accelerations.setZero(dofs, frames);
     baked.residuals.setConstant(taskCount, frames, std::numeric_limits<double>::quiet_NaN());
     baked.spaces.assign(frames, InterpolationSpace::Joint);
+    baked.clipTimes.assign(frames, 0.0);
 
     // the workspace of the whole bake, set up once
     ClipEvaluation frame;
@@ -254,6 +255,7 @@ Result<BakedClip> bakeClip(const Project& project, const Model& model, const Cli
         // time of the time warp that brings the clip to rest at its ends
         const TimeWarp::Sample timing = warp.at(baked.time(i));
         const double clipTime = timing.clipTime;
+        baked.clipTimes[i] = clipTime;
         if (auto error = evaluateClip(project, model, clip, clipTime, solve, frame))
             return Error{"", what + " at " + formatTime(baked.time(i)), error->reason};
         const Eigen::VectorXd& q = frame.q;

@@ -545,8 +545,7 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                                   std::abs(violation.worstValue) > kJumpFactor * violation.limit;
                 if (!jump)
                     continue;
-                // playback to clip time (the clip's speed; the ends' easing shifts it by less than a frame here)
-                const double at = violation.worstTime * mapped.speed;
+                const double at = baked->clipTimes[std::clamp(violation.worstFrame, 0, baked->frameCount() - 1)];
                 for (std::size_t k = 0; k + 1 < mapped.keyframes.size(); ++k) {
                     Keyframe& from = mapped.keyframes[k];
                     const Keyframe& to = mapped.keyframes[k + 1];

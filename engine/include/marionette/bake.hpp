@@ -71,6 +71,7 @@ struct BakedClip {
     Eigen::MatrixXd accelerations; // dofCount × frames
     Eigen::MatrixXd residuals;     // tasks × frames: norm of each active task's error, NaN when inactive
     std::vector<InterpolationSpace> spaces; // per frame: how the frame was made
+    std::vector<double> clipTimes;          // per frame: the clip time it shows (s; the ends' easing makes it differ from time(f) × speed)
     int solves = 0;                // task-space samples solved
     int solverIterations = 0;      // summed over the solves
 
