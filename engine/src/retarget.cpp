@@ -338,12 +338,11 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
         }
         return false;
     };
+    // a task whose target a key can miss: not the rest pose, not a loop closure
+    auto aimed = [](const Task* task) { return task && task->kind != TaskKind::Posture && task->kind != TaskKind::LoopClosure; };
     auto unmetIn = [&](const TaskStack& keyed, const SolveResult& solved) {
-        for (const TaskReport& task : solved.tasks)
-            if (const Task* kept = keyed.find(task.id);
-                kept && kept->kind != TaskKind::Posture && kept->kind != TaskKind::LoopClosure && task.residual > tolerance)
-                return true;
-        return false;
+        return std::any_of(solved.tasks.begin(), solved.tasks.end(),
+                           [&](const TaskReport& task) { return aimed(keyed.find(task.id)) && task.residual > tolerance; });
     };
     // the joints that move the tasks a solve leaves out of reach: those between each task's base and
     // its link (all of them for the centre of mass); the others keep the pose they were solved to
@@ -351,7 +350,7 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
         std::vector<bool> limb(target.dofCount(), false);
         for (const TaskReport& report : solved.tasks) {
             const Task* task = keyed.find(report.id);
-            if (!task || task->kind == TaskKind::Posture || task->kind == TaskKind::LoopClosure || report.residual <= tolerance)
+            if (!aimed(task) || report.residual <= tolerance)
                 continue;
             for (int d = 0; d < target.dofCount(); ++d) {
                 const int child = target.joints[target.dofJoints[d]].childLink;
@@ -475,8 +474,7 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
             // targets out of reach: listed, and moved to where the robot gets
             const auto reached = targetsAt(target, keyed, out.q);
             for (const TaskReport& task : solves[k].tasks) {
-                const Task* kept = keyed.find(task.id);
-                if (!kept || kept->kind == TaskKind::Posture || kept->kind == TaskKind::LoopClosure || task.residual <= tolerance)
+                if (!aimed(keyed.find(task.id)) || task.residual <= tolerance)
                     continue;
                 report.unmet.push_back({clip.id, out.id, out.time, task.id, task.residual});
                 if (const auto found = reached.find(task.id); found != reached.end())
@@ -501,9 +499,7 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                 if (!evaluation.solve)
                     continue;
                 for (const TaskReport& task : evaluation.solve->tasks) {
-                    const Task* kept = evaluation.stack.find(task.id);
-                    if (kept && kept->kind != TaskKind::Posture && kept->kind != TaskKind::LoopClosure && task.residual > reach &&
-                        task.residual > worst.value)
+                    if (aimed(evaluation.stack.find(task.id)) && task.residual > reach && task.residual > worst.value)
                         worst = {clip.id, from.id, to.id, from.time, to.time, task.id, task.residual, time, "out of reach"};
                 }
             }
