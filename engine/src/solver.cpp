@@ -27,11 +27,14 @@
 //       falls by a fraction of what its linear model promises (Armijo) or a level above at least
 //       halved its residual (lexicographic acceptance, after Kanoun, Lamiraux & Wieber 2011);
 //       when the second-order drift of a large step breaks the levels above, a stacked
-//       Gauss–Newton step of those levels is applied at the trial point first (restoration);
+//       Gauss–Newton step of those levels is applied at the trial point first (restoration); a
+//       trial whose first-order gain is at rounding level (kNoiseTrade) and that raises a level
+//       below is not taken;
 //     a level converging linearly (a non-zero residual on a curved nullspace) is first offered
 //       the extrapolated step α = 1 / (1 − ρ), ρ the signed ratio of its last two steps;
-//     a level with a non-linear task whose residual fell by less than 10 % in three iterations in
-//       a row (out of reach, or an optimum at a singularity: the second-order term Gauss–Newton
+//     a level with a non-linear task (or of linear tasks under levels all within tolerance: the
+//       rest pose on a reached hand's curved manifold) whose residual fell by less than 10 % in
+//       three iterations in a row (out of reach, or an optimum at a singularity: the second-order term Gauss–Newton
 //       leaves out is as large as JᵀJ there) takes Newton steps instead: the Hessian of its
 //       Lagrangian ½‖e‖² + λᵀc (the levels above held, λ their least-squares multipliers) by
 //       forward differences of the gradient, (N H N + μI) v = N Jᵀe with a Levenberg–Marquardt μ
@@ -39,10 +42,13 @@
 //       shortened so that it stops on the first limit it meets (the ratio test of active-set
 //       methods) rather than clamped; when that leaves it no descent step it is projected onto
 //       the limits instead (Bertsekas 1982), and failing that the Gauss–Newton step is taken; a
-//       Newton step the step-size control rejects returns the level to Gauss–Newton.
+//       Newton step the step-size control rejects, or one that shortening leaves at rounding
+//       level, returns the level to Gauss–Newton; a shortened step keeps its compensation of
+//       the clamped joints whole, so it stays in the nullspace of the levels above.
 // Stops when every task is within tolerance, or at the iteration or time budget, or when the
 // iteration has settled (closest reachable, or limited by joint limits when joints were clamped):
-// no level's extrapolated distance to its optimum exceeds half the tolerance, and ten iterations
+// no level's extrapolated distance to its optimum exceeds half the tolerance (or the iteration
+// lowered no level by a relative 1e-9: levels that win back what each other took), and ten iterations
 // in a row moved no joint by more than 1e-10, or an iteration found no level with a step whose
 // first-order gain exceeds 1e-12 of its ½‖e‖², or two in a row moved nothing (the next would
 // repeat them), so that what is returned is a fixed point of the iteration. Before that last
@@ -54,9 +60,9 @@
 // levels above, and the nudge is kept (and the solve goes on) when the level falls by more than
 // a relative 1e-9 — a deterministic restart confined to what the first-order model cannot see.
 //
-// Not solved: about 1 % of whole-body solves toward random hand targets still spend the budget,
-// far out of reach or with the rest pose creeping along the hand's curved manifold (measured by
-// tests/bench/bench_reach; docs/developer-guide.md).
+// Not solved: about 0.5 % of whole-body solves toward random hand targets still spend the budget,
+// iCub's hand two robot heights below its feet, folding joint after joint onto its limits (measured
+// by tests/bench/bench_reach; docs/developer-guide.md).
 
 #include "marionette/solver.hpp"
 
@@ -102,6 +108,21 @@ constexpr double kPrioritySlack = 1e-10;    // growth a lower level may cause in
 constexpr double kRestorationSlack = 1e-13;
 constexpr int kHalvings = 10;               // step-size control: α down to 2⁻¹⁰
 constexpr int kRestorationSweeps = 2;
+// a level of linear tasks slow for this many iterations in a row creeps along the curved manifold
+// of the levels above: its restoration gets kSlowRestorationSweeps Gauss–Newton sweeps to get its
+// long steps back onto it, and under levels all within tolerance it takes Newton's step, whose
+// Hessian holds that curvature (not earlier: both cost a 1 cm hand step of the kid 60 %)
+constexpr int kCreepIterations = 10;
+constexpr int kSlowRestorationSweeps = 8;
+// an iteration that lowers no level's residual by more than this fraction does not count as
+// progress for the settling test
+constexpr double kNetReduction = 1e-9;
+// a trial step of a level left with an error under levels all within tolerance, whose first-order
+// reduction of the level's residual is below this fraction of the tolerance (5e-10 m at 1e-6 m),
+// is not taken when it raises a level below (a level above left with an error keeps every step:
+// skipping one there changed the levels between it and the one below by 8e-8): a level out of reach on a flat optimum, whose Newton step runs long along the flat
+// directions, would otherwise undo the rest pose's step every iteration to win 1e-11 of itself
+constexpr double kNoiseTrade = 5e-4;
 constexpr double kNoiseFloor = 1e-12;       // a residual this small is rounding: no step is tried
 // settling: short of convergence, the solve stops only after kQuietIterations iterations in a row
 // of which none moved a joint by more than kQuietMotion (rad or m), so that what it returns is a
@@ -212,6 +233,8 @@ struct Solver::Workspace {
         int rows = 0;
         double residual = 0.0; // ‖weighted error‖ of the level
         double ref = 0.0;      // residual after the level's own step in this iteration
+        double start = 0.0;    // residual when the iteration began
+        double atTrial = 0.0;  // residual when a level above began its trial steps
         int rank = 0;
         double trace = 0.0;
         double lastPredicted = 0.0; // task-space motion the previous iteration's full step promised
@@ -355,6 +378,8 @@ struct Solver::Workspace {
     bool freeSubspace(Group& g, const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& jk);
     bool higherLevelsWorse(int k, double slack = kPrioritySlack) const;
     bool levelHasError(int k, double tolerance) const;
+    bool aboveMet(int k, double tolerance) const; // k > 0 and every level above k within tolerance
+    bool lowerLevelsWorse(int k, int lastGroup) const; // a level below k above its value at the trial's start
     // whether level k has a task whose error is not linear in the joints (Gauss–Newton is exact
     // for a rest pose or a joint value)
     bool nonlinearLevel(int k) const
@@ -430,6 +455,24 @@ bool Solver::Workspace::higherLevelsWorse(int k, double slack) const
         if (groups[j].residual > groups[j].ref + slack)
             return true;
     return false;
+}
+
+bool Solver::Workspace::lowerLevelsWorse(int k, int lastGroup) const
+{
+    for (int j = k + 1; j <= lastGroup; ++j)
+        if (groups[j].residual > groups[j].atTrial * (1.0 + kNetReduction) + kNoiseFloor)
+            return true;
+    return false;
+}
+
+bool Solver::Workspace::aboveMet(int k, double tolerance) const
+{
+    if (k == 0)
+        return false;
+    for (int j = 0; j < k; ++j)
+        if (levelHasError(j, tolerance))
+            return false;
+    return true;
 }
 
 bool Solver::Workspace::levelHasError(int k, double tolerance) const
@@ -526,13 +569,15 @@ bool Solver::Workspace::higherLevelImproved(int k) const
 // Restoration after a trial step of level k: Gauss–Newton steps of all levels above stacked,
 // (Ĵᵀ(ĴĴᵀ + λI)⁻¹ ê with λ = ½‖ê‖² + ε), joints at their limits held, until none is worse
 // than after its own step by more than kPrioritySlack (kRestorationSlack when level k has only
-// linear tasks and has slowed down). Second-order drift is small, so one or two steps suffice.
+// linear tasks and has slowed down). Second-order drift is small, so one or two steps suffice
+// (kSlowRestorationSweeps for a level of linear tasks that creeps).
 void Solver::Workspace::restore(const Model& model, int k, int lastGroup)
 {
     Group& g = groups[k];
     const int m = g.row0;
     const double slack = nonlinearLevel(k) || g.slow < kSlowIterations ? kPrioritySlack : kRestorationSlack;
-    for (int sweep = 0; sweep < kRestorationSweeps && higherLevelsWorse(k, slack); ++sweep) {
+    const int sweeps = slack == kRestorationSlack && g.slow >= kCreepIterations ? kSlowRestorationSweeps : kRestorationSweeps;
+    for (int sweep = 0; sweep < sweeps && higherLevelsWorse(k, slack); ++sweep) {
         jacobians(model, k - 1);
         for (int i = 0; i < n; ++i)
             scaleCur[i] = onLimit(i, qTrial[i]) ? 0.0 : scaleBase[i];
@@ -821,8 +866,13 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
                     // projected Newton (Bertsekas 1982), when the shortened step is no descent
                     // step: a joint that would overshoot is put onto its limit by the line
                     // search's projection
-                    if (!projectedNewton)
-                        ratio = std::min(ratio, (std::clamp(target, lower[i], upper[i]) - config[i]) / step[i]);
+                    // only Newton's part v is shortened: the compensation x̂ of the clamped joints'
+                    // motion d stays whole, or the levels above would be left (1 − ratio) C d off
+                    if (!projectedNewton) {
+                        const double base = d[i] + scaleCur[i] * xh[i], newton = scaleCur[i] * v[i];
+                        const double room = std::clamp(target, lower[i], upper[i]) - config[i] - base;
+                        ratio = std::min(ratio, newton != 0.0 && room * newton >= 0.0 ? room / newton : 0.0);
+                    }
                     continue;
                 }
                 d[i] = std::clamp(target, lower[i], upper[i]) - config[i];
@@ -832,7 +882,7 @@ bool Solver::Workspace::levelStep(int k, const Eigen::VectorXd& config, Eigen::V
         }
         if (!violated) {
             if (ratio < 1.0) {
-                step = d + ratio * (step - d);
+                step = d + scaleCur.cwiseProduct(xh + ratio * v);
                 g.modelGain *= ratio * (2.0 - ratio); // the quadratic model along the shortened step
             }
             return clamped;
@@ -1055,6 +1105,8 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         bool limitsActive = false;
         bool stepped = false; // some level had a step worth trying
         bool improving = false;
+        for (auto& group : w.groups)
+            group.start = group.residual;
         for (int k = 0; k <= lastGroup; ++k) {
             Workspace::Group& group = w.groups[k];
             w.jacobians(model, k);
@@ -1101,8 +1153,11 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             // and is not moved
             const bool worthStep = w.dq.lpNorm<Eigen::Infinity>() > 1e-15 && modelSlope > kNoiseGain * before * before;
             stepped |= worthStep;
+            bool negligible = false;
             if (worthStep) {
-                for (int trial = 0; trial <= kHalvings + 1 && !accepted; ++trial) {
+                for (int j = k + 1; j <= lastGroup; ++j)
+                    w.groups[j].atTrial = w.groups[j].residual;
+                for (int trial = 0; trial <= kHalvings + 1 && !accepted && !negligible; ++trial) {
                     w.qTrial = w.q + alpha * w.dq;
                     w.clampInto(w.qTrial);
                     w.evaluate(model, w.qTrial, lastGroup);
@@ -1115,11 +1170,16 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                     const double realised = (before - group.residual) * (before + group.residual);
                     const bool armijo = group.residual <= before && (promised <= 0.0 || realised >= 1e-4 * promised);
                     accepted = !w.higherLevelsWorse(k) && (armijo || w.higherLevelImproved(k));
+                    // a gain at rounding level does not buy a loss below (kNoiseTrade)
+                    if (accepted && modelSlope < kNoiseTrade * options.tolerance * before && w.levelHasError(k, options.tolerance) && w.aboveMet(k, options.tolerance) && !w.higherLevelImproved(k) && w.lowerLevelsWorse(k, lastGroup)) {
+                        accepted = false;
+                        negligible = true;
+                    }
                     if (!accepted)
                         alpha = alpha > 1.0 ? 1.0 : 0.5 * alpha;
                 }
             }
-            if (group.usedNewton && worthStep) {
+            if (group.usedNewton && worthStep && !negligible) {
                 // Nielsen's update of μ from the ratio of realised to predicted reduction
                 const double gain = 0.5 * (before - group.residual) * (before + group.residual);
                 const double ratio = group.modelGain > 0.0 ? gain / group.modelGain : 0.0;
@@ -1135,7 +1195,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             if (group.newtonAllowed && !group.newtonOn && options.newtonSteps && !options.beforeTasks) {
                 const bool slowStep = !accepted || before - group.residual < kSlowReduction * before;
                 group.slow = slowStep && worthStep && w.levelHasError(k, options.tolerance) ? group.slow + 1 : 0;
-                group.newtonOn = group.slow >= kSlowIterations && w.nonlinearLevel(k);
+                group.newtonOn = w.nonlinearLevel(k) ? group.slow >= kSlowIterations : group.slow >= kCreepIterations && w.aboveMet(k, options.tolerance);
             } else if (group.newtonOn && worthStep && !accepted) {
                 // Newton's model failed here: back to Gauss–Newton, which may switch again later
                 group.newtonOn = false;
@@ -1159,6 +1219,14 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                 improving = true;
             group.lastPredicted = accepted && alpha >= 1.0 ? predicted : 0.0;
             group.lastStep = w.dq;
+        }
+        // a level's extrapolated distance to its optimum counts only if the iteration as a whole
+        // lowered some level: a rest pose that wins back each iteration what the hand's step took
+        // from it (a cycle that moves no joint by 1e-11) promises much and gains nothing
+        if (improving) {
+            improving = false;
+            for (int k = 0; k <= lastGroup; ++k)
+                improving |= w.groups[k].start - w.groups[k].residual > kNetReduction * w.groups[k].start;
         }
         if (w.outOfTime) {
             // a pass that would overrun the deadline was not started: the last accepted q stands
