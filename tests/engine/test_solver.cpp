@@ -717,6 +717,15 @@ void TestSolver::wholeBodyTargetsSettleWithinTheBudget()
         maxIterations = std::max(maxIterations, c.iterations);
     }
     qInfo("%d of %zu settled (10 more iterations move no joint by 1e-9 rad); at most %d iterations", settled, targets.size(), maxIterations);
+    // target 812 of bench_reach's 1000, 0.21 m above the left sole: the hand reaches it, and the
+    // rest pose crept along the hand's curved manifold with steps the line search halved to 2⁻¹¹
+    // until the budget ran out (before the rest pose took Newton's step there and the settling
+    // test stopped counting iterations that lower no level); now it stops in 41 iterations
+    const auto thousand = test::handTargets(*model, robot, 500, 16);
+    const test::SweepCase creeping = test::sweepCase(solver, *model, robot, thousand[812]);
+    QVERIFY2(creeping.status != SolveStatus::BudgetExhausted, qPrintable(QString("target 812: %1 iterations").arg(creeping.iterations)));
+    QVERIFY(creeping.handResidual < 1e-6);
+    QCOMPARE(creeping.worseLevel, 0);
 }
 
 void TestSolver::levelStepLeavesTheLevelsAbove()
