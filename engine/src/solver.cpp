@@ -60,8 +60,8 @@
 // levels above, and the nudge is kept (and the solve goes on) when the level falls by more than
 // a relative 1e-9 — a deterministic restart confined to what the first-order model cannot see.
 //
-// Not solved: about 0.5 % of whole-body solves toward random hand targets still spend the budget,
-// iCub's hand two robot heights below its feet, folding joint after joint onto its limits (measured
+// Not solved: about 0.4 % of whole-body solves toward random hand targets still spend the budget,
+// the hand two robot heights below or beside the feet, joint after joint reaching its limit (measured
 // by tests/bench/bench_reach; docs/developer-guide.md).
 
 #include "marionette/solver.hpp"
