@@ -1132,10 +1132,15 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             // Armijo: a trial must realise a fraction of the decrease its linear model predicts
             group.u.noalias() = w.jraw.middleRows(group.row0, group.rows) * w.dq;
             double modelSlope = w.e.segment(group.row0, group.rows).dot(group.u);
-            // when the joint limits' clamping leaves Newton's step no descent step, it is projected
-            // onto the limits instead, and failing that Gauss–Newton's step is taken
+            // when the joint limits' clamping leaves Newton's step no descent step, or one at
+            // rounding level, it is projected onto the limits instead, and failing that
+            // Gauss–Newton's step is taken; after a Newton step at rounding level (Newton's model
+            // says the level is stationary) that step must promise a relative kNetReduction, or a
+            // rest pose on a flat stretch of a reached hand's manifold moves 2e-7 rad an iteration
+            // for gains of 1e-11 until the budget ends
+            const bool newtonAtRest = group.usedNewton && modelSlope > 0.0 && modelSlope <= kNoiseGain * before * before;
             for (bool* fallback : {&w.projectedNewton, &w.gaussNewtonOnly}) {
-                if (!group.usedNewton || modelSlope > 0.0 || w.outOfTime)
+                if (!group.usedNewton || modelSlope > kNoiseGain * before * before || w.outOfTime)
                     break;
                 *fallback = true;
                 limitsActive |= w.levelStep(k, w.q, w.dq);
@@ -1151,7 +1156,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             double alpha = boost;
             // a step whose first-order gain is below kNoiseGain of ½‖e‖²: the level is stationary
             // and is not moved
-            const bool worthStep = w.dq.lpNorm<Eigen::Infinity>() > 1e-15 && modelSlope > kNoiseGain * before * before;
+            const bool worthStep = w.dq.lpNorm<Eigen::Infinity>() > 1e-15 && modelSlope > (newtonAtRest ? kNetReduction : kNoiseGain) * before * before;
             stepped |= worthStep;
             bool negligible = false;
             if (worthStep) {
