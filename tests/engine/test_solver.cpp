@@ -715,6 +715,10 @@ void TestSolver::wholeBodyTargetsSettleWithinTheBudget()
         QVERIFY2(c.descentLevel == 0, qPrintable(QString("target %1: level %2 stopped where a step still lowers it").arg(i).arg(c.descentLevel)));
         settled += c.settled;
         maxIterations = std::max(maxIterations, c.iterations);
+        // target 4: the hand's Newton step at rounding level ended it after 27 iterations, where
+        // Gauss–Newton's step still moved the robot 0.05 rad when started afresh
+        if (i == 4)
+            QVERIFY2(c.settled, qPrintable(QString("target 4: 10 more iterations move a joint by %1").arg(c.lastMotion)));
     }
     qInfo("%d of %zu settled (10 more iterations move no joint by 1e-9 rad); at most %d iterations", settled, targets.size(), maxIterations);
     // target 812 of bench_reach's 1000, 0.21 m above the left sole: the hand reaches it, and the
