@@ -100,11 +100,16 @@ constexpr double kNullspaceDamping = 1e-10; // ε of the nullspace projectors (e
 // nearer the edge the task holds it where it is, so that it does not chatter across the edge
 constexpr double kRegionBand = 0.002;
 constexpr double kPrioritySlack = 1e-10;    // growth a lower level may cause in a level above
-// A level of linear tasks (rest pose, joint values) that has slowed down (kSlowIterations) restores
-// the levels above to within this of their values, not kPrioritySlack: its own model is exact, so
-// what its steps do to the levels above is all the curvature it meets, and a trial left with that
-// drift is pulled back by the level above next iteration, a cycle in which the rest pose gains
-// 1e-9 and loses it again. Only once slow: the extra sweeps cost a hand step 15 %
+// A level of linear tasks (rest pose, joint values) that has slowed down (kSlowIterations) under
+// levels all within tolerance restores them to within this of their values, not kPrioritySlack:
+// its own model is exact, so what its steps do to the levels above is all the curvature it meets,
+// and a trial left with that drift is pulled back by the level above next iteration, a cycle in
+// which the rest pose gains 1e-9 and loses it again. Only once slow: the extra sweeps cost a hand
+// step 15 %. Not under a level left with an error (a hand out of reach): the stacked Gauss–Newton
+// sweeps of the restoration do not keep the priorities among the levels above, and pulling them
+// that tight trades the pinned feet against the hand's residual, which sends the rest pose's trial
+// from 1.318 to 1.517 on the kid at any step length, so that the rest pose stops where a fresh
+// solve still lowers it
 constexpr double kRestorationSlack = 1e-13;
 constexpr int kHalvings = 10;               // step-size control: α down to 2⁻¹⁰
 constexpr int kRestorationSweeps = 2;
@@ -117,6 +122,19 @@ constexpr int kSlowRestorationSweeps = 8;
 // an iteration that lowers no level's residual by more than this fraction does not count as
 // progress for the settling test
 constexpr double kNetReduction = 1e-9;
+// A trial that lowers its own level by less than a relative kNetReduction buys no loss elsewhere:
+// - a level of linear tasks (whose own model is exact, so that what it gains so little of is
+//   bought with the curvature of the levels above) none in a level above beyond rounding
+//   (kRoundingRise, where kPrioritySlack would allow 1e-10): else the rest pose under a reached
+//   hand gains 1e-12 of itself by letting the pinned foot slip 2e-14 m, in steps of 8e-7 rad that a
+//   solve started where the last one stopped takes again;
+// - a level left with an error under levels within tolerance none in a level below (beyond
+//   kNetReduction of it): else a hand out of reach whose Newton step gains 1e-10 of itself raises
+//   the rest pose by 1.7e-5, which the rest pose wins back over the next three iterations, in a
+//   cycle that spends the budget.
+// Not a nonlinear level's gains on its own: an arm stretching toward a target out of reach gains
+// less than 1e-9 of its residual an iteration while its finger is still 2e-5 m from the optimum
+constexpr double kRoundingRise = 1e-15;
 // a trial step of a level left with an error under levels all within tolerance, whose first-order
 // reduction of the level's residual is below this fraction of the tolerance (5e-10 m at 1e-6 m),
 // is not taken when it raises a level below (a level above left with an error keeps every step:
@@ -345,6 +363,7 @@ struct Solver::Workspace {
     // the joint scaling of the level's last step (0 where it was clamped or held), and the joints
     // a level above held on a limit in this iteration (1), which the levels below leave there
     Eigen::VectorXd stepScale, held;
+    double tolerance = 1e-6; // the solve's SolverOptions::tolerance
     Eigen::VectorXd multiplierScale; // the joints the Lagrangian's multipliers are fitted on (1)
     // the time budget: no costly pass starts that would not end before the deadline
     bool timed = false;
@@ -569,13 +588,13 @@ bool Solver::Workspace::higherLevelImproved(int k) const
 // Restoration after a trial step of level k: Gauss–Newton steps of all levels above stacked,
 // (Ĵᵀ(ĴĴᵀ + λI)⁻¹ ê with λ = ½‖ê‖² + ε), joints at their limits held, until none is worse
 // than after its own step by more than kPrioritySlack (kRestorationSlack when level k has only
-// linear tasks and has slowed down). Second-order drift is small, so one or two steps suffice
+// linear tasks and has slowed down under levels within tolerance). Second-order drift is small, so one or two steps suffice
 // (kSlowRestorationSweeps for a level of linear tasks that creeps).
 void Solver::Workspace::restore(const Model& model, int k, int lastGroup)
 {
     Group& g = groups[k];
     const int m = g.row0;
-    const double slack = nonlinearLevel(k) || g.slow < kSlowIterations ? kPrioritySlack : kRestorationSlack;
+    const double slack = nonlinearLevel(k) || g.slow < kSlowIterations || !aboveMet(k, tolerance) ? kPrioritySlack : kRestorationSlack;
     const int sweeps = slack == kRestorationSlack && g.slow >= kCreepIterations ? kSlowRestorationSweeps : kRestorationSweeps;
     for (int sweep = 0; sweep < sweeps && higherLevelsWorse(k, slack); ++sweep) {
         jacobians(model, k - 1);
@@ -1070,6 +1089,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
 
     // warm start from the seed, brought inside the limits
     w.held.setZero();
+    w.tolerance = options.tolerance;
     w.q = seed;
     w.clampInto(w.q);
 
@@ -1177,6 +1197,12 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                     accepted = !w.higherLevelsWorse(k) && (armijo || w.higherLevelImproved(k));
                     // a gain at rounding level does not buy a loss below (kNoiseTrade)
                     if (accepted && modelSlope < kNoiseTrade * options.tolerance * before && w.levelHasError(k, options.tolerance) && w.aboveMet(k, options.tolerance) && !w.higherLevelImproved(k) && w.lowerLevelsWorse(k, lastGroup)) {
+                        accepted = false;
+                        negligible = true;
+                    }
+                    if (accepted && !w.higherLevelImproved(k) && before - group.residual < kNetReduction * before &&
+                        ((!w.nonlinearLevel(k) && w.higherLevelsWorse(k, kRoundingRise)) ||
+                         (w.aboveMet(k, options.tolerance) && w.levelHasError(k, options.tolerance) && w.lowerLevelsWorse(k, lastGroup)))) {
                         accepted = false;
                         negligible = true;
                     }

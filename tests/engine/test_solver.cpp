@@ -730,6 +730,16 @@ void TestSolver::wholeBodyTargetsSettleWithinTheBudget()
     QVERIFY2(creeping.status != SolveStatus::BudgetExhausted, qPrintable(QString("target 812: %1 iterations").arg(creeping.iterations)));
     QVERIFY(creeping.handResidual < 1e-6);
     QCOMPARE(creeping.worseLevel, 0);
+    // targets where a solve started where the last one stopped moved the robot again:
+    // - 574, reached: the rest pose's next step gains 1e-12 of it by letting the pinned foot slip
+    //   2e-14 m (8e-7 rad);
+    // - 9 and 259, out of reach: the rest pose stopped where its trials failed at every step
+    //   length, the restoration trading the feet against the hand (1.6e-4 and 2.2e-4 rad)
+    for (int i : {574, 9, 259}) {
+        const test::SweepCase c = test::sweepCase(solver, *model, robot, thousand[i]);
+        QVERIFY2(c.settled, qPrintable(QString("target %1: 10 more iterations move a joint by %2").arg(i).arg(c.lastMotion)));
+        QCOMPARE(c.worseLevel, 0);
+    }
 }
 
 void TestSolver::levelStepLeavesTheLevelsAbove()
