@@ -133,7 +133,10 @@ constexpr double kNetReduction = 1e-9;
 //   the rest pose by 1.7e-5, which the rest pose wins back over the next three iterations, in a
 //   cycle that spends the budget.
 // Not a nonlinear level's gains on its own: an arm stretching toward a target out of reach gains
-// less than 1e-9 of its residual an iteration while its finger is still 2e-5 m from the optimum
+// less than 1e-9 of its residual an iteration while its finger is still 2e-5 m from the optimum.
+// But no level keeps a trial whose realised gain is rounding (below kNoiseGain of ½‖e‖², the
+// threshold its first-order model had to pass): a hand left 22 mm short inside the body took such
+// steps of 2.4e-7 rad when started again where its solve had stopped
 constexpr double kRoundingRise = 1e-15;
 // a trial step of a level left with an error under levels all within tolerance, whose first-order
 // reduction of the level's residual is below this fraction of the tolerance (5e-10 m at 1e-6 m),
@@ -1203,6 +1206,11 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                     if (accepted && !w.higherLevelImproved(k) && before - group.residual < kNetReduction * before &&
                         ((!w.nonlinearLevel(k) && w.higherLevelsWorse(k, kRoundingRise)) ||
                          (w.aboveMet(k, options.tolerance) && w.levelHasError(k, options.tolerance) && w.lowerLevelsWorse(k, lastGroup)))) {
+                        accepted = false;
+                        negligible = true;
+                    }
+                    // nor does a trial whose realised gain is at rounding level (kNoiseGain of ½‖e‖²)
+                    if (accepted && !w.higherLevelImproved(k) && realised < kNoiseGain * before * before) {
                         accepted = false;
                         negligible = true;
                     }

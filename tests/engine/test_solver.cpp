@@ -734,9 +734,12 @@ void TestSolver::wholeBodyTargetsSettleWithinTheBudget()
     // - 574, reached: the rest pose's next step gains 1e-12 of it by letting the pinned foot slip
     //   2e-14 m (8e-7 rad);
     // - 9 and 259, out of reach: the rest pose stopped where its trials failed at every step
-    //   length, the restoration trading the feet against the hand (1.6e-4 and 2.2e-4 rad)
-    for (int i : {574, 9, 259}) {
+    //   length, the restoration trading the feet against the hand (1.6e-4 and 2.2e-4 rad);
+    // - 929, out of reach: it spent the budget on trials that gained rounding of the hand's
+    //   residual (now 38 iterations)
+    for (int i : {574, 9, 259, 929}) {
         const test::SweepCase c = test::sweepCase(solver, *model, robot, thousand[i]);
+        QVERIFY2(c.status != SolveStatus::BudgetExhausted, qPrintable(QString("target %1: %2 iterations").arg(i).arg(c.iterations)));
         QVERIFY2(c.settled, qPrintable(QString("target %1: 10 more iterations move a joint by %2").arg(i).arg(c.lastMotion)));
         QCOMPARE(c.worseLevel, 0);
     }
