@@ -45,6 +45,10 @@
 //       Newton step the step-size control rejects, or one that shortening leaves at rounding
 //       level, returns the level to Gauss–Newton; a shortened step keeps its compensation of
 //       the clamped joints whole, so it stays in the nullspace of the levels above.
+//   - trades at rounding level are not taken: a trial that lowers its level by less than a
+//     relative 1e-9 may not raise a level below (under levels within tolerance), nor, for a level
+//     of linear tasks, a level above beyond rounding; and no trial is kept whose realised gain
+//     is below 1e-12 of its ½‖e‖².
 // Stops when every task is within tolerance, or at the iteration or time budget, or when the
 // iteration has settled (closest reachable, or limited by joint limits when joints were clamped):
 // no level's extrapolated distance to its optimum exceeds half the tolerance (or the iteration
@@ -60,9 +64,9 @@
 // levels above, and the nudge is kept (and the solve goes on) when the level falls by more than
 // a relative 1e-9 — a deterministic restart confined to what the first-order model cannot see.
 //
-// Not solved: about 0.4 % of whole-body solves toward random hand targets still spend the budget,
-// the hand two robot heights below or beside the feet, joint after joint reaching its limit (measured
-// by tests/bench/bench_reach; docs/developer-guide.md).
+// Not solved: about 0.2 % of whole-body solves toward random hand targets still spend the budget,
+// mostly iCub's hand two robot heights beside or below its feet, joint after joint reaching its
+// limit (measured by tests/bench/bench_reach; docs/developer-guide.md).
 
 #include "marionette/solver.hpp"
 
