@@ -595,8 +595,8 @@ bool Solver::Workspace::higherLevelImproved(int k) const
 // Restoration after a trial step of level k: Gauss–Newton steps of all levels above stacked,
 // (Ĵᵀ(ĴĴᵀ + λI)⁻¹ ê with λ = ½‖ê‖² + ε), joints at their limits held, until none is worse
 // than after its own step by more than kPrioritySlack (kRestorationSlack when level k has only
-// linear tasks and has slowed down under levels within tolerance). Second-order drift is small, so one or two steps suffice
-// (kSlowRestorationSweeps for a level of linear tasks that creeps).
+// linear tasks and has slowed down under levels within tolerance). Second-order drift is small,
+// so one or two steps suffice (kSlowRestorationSweeps for a level of linear tasks that creeps).
 void Solver::Workspace::restore(const Model& model, int k, int lastGroup)
 {
     Group& g = groups[k];
