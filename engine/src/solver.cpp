@@ -139,8 +139,8 @@ constexpr double kNetReduction = 1e-9;
 // Not a nonlinear level's gains on its own: an arm stretching toward a target out of reach gains
 // less than 1e-9 of its residual an iteration while its finger is still 2e-5 m from the optimum.
 // But no level keeps a trial whose realised gain is rounding (below kNoiseGain of ½‖e‖², the
-// threshold its first-order model had to pass): a hand left 22 mm short inside the body took such
-// steps of 2.4e-7 rad when started again where its solve had stopped
+// threshold its first-order model had to pass): a hand left 22 mm short of a target at the
+// body's midline took such steps of 2.4e-7 rad when started again where its solve had stopped
 constexpr double kRoundingRise = 1e-15;
 // a trial step of a level left with an error under levels all within tolerance, whose first-order
 // reduction of the level's residual is below this fraction of the tolerance (5e-10 m at 1e-6 m),
