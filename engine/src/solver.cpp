@@ -32,10 +32,10 @@
 //       below is not taken;
 //     a level converging linearly (a non-zero residual on a curved nullspace) is first offered
 //       the extrapolated step α = 1 / (1 − ρ), ρ the signed ratio of its last two steps;
-//     a level with a non-linear task (or of linear tasks under levels all within tolerance: the
-//       rest pose on a reached hand's curved manifold) whose residual fell by less than 10 % in
-//       three iterations in a row (out of reach, or an optimum at a singularity: the second-order term Gauss–Newton
-//       leaves out is as large as JᵀJ there) takes Newton steps instead: the Hessian of its
+//     a level with a non-linear task whose residual fell by less than 10 % in three iterations in
+//       a row (out of reach, or an optimum at a singularity: the second-order term Gauss–Newton
+//       leaves out is as large as JᵀJ there), or of linear tasks in ten under levels all within
+//       tolerance (the rest pose on a reached hand's curved manifold), takes Newton steps instead: the Hessian of its
 //       Lagrangian ½‖e‖² + λᵀc (the levels above held, λ their least-squares multipliers) by
 //       forward differences of the gradient, (N H N + μI) v = N Jᵀe with a Levenberg–Marquardt μ
 //       (Nielsen's update), the reduced-Hessian step of SQP (Nocedal & Wright, ch. 18),
@@ -52,14 +52,13 @@
 // Stops when every task is within tolerance, or at the iteration or time budget, or when the
 // iteration has settled (closest reachable, or limited by joint limits when joints were clamped):
 // no level's extrapolated distance to its optimum exceeds half the tolerance (or the iteration
-// lowered no level by a relative 1e-9: levels that win back what each other took), and ten iterations
-// in a row moved no joint by more than 1e-10, or an iteration found no level with a step whose
-// first-order gain exceeds 1e-12 of its ½‖e‖², or two in a row moved nothing (the next would
-// repeat them), so that what is returned is a fixed point of the iteration. Before that last
-// stop, a level that still
-// has an error and whose J N has lost rank (fewer independent directions than its rows and the
-// joints the levels above leave free: a stretched arm) may sit on a saddle where its gradient
-// vanishes; it is nudged once per solve by 0.05 rad along a fixed direction projected into the
+// lowered no level by a relative 1e-9: levels that win back what each other took), and ten
+// iterations in a row moved no joint by more than 1e-10, or an iteration found no level with a
+// step whose first-order gain exceeds 1e-12 of its ½‖e‖², or two in a row moved nothing (the
+// next would repeat them), so that what is returned is a fixed point of the iteration. Before
+// that last stop, a level that still has an error and whose J N has lost rank (fewer
+// independent directions than its rows and the joints the levels above leave free: a stretched
+// arm) may sit on a saddle where its gradient vanishes; it is nudged once per solve by 0.05 rad along a fixed direction projected into the
 // nullspace of the levels above and off the directions it sees, both ways, restored onto the
 // levels above, and the nudge is kept (and the solve goes on) when the level falls by more than
 // a relative 1e-9 — a deterministic restart confined to what the first-order model cannot see.
@@ -145,8 +144,9 @@ constexpr double kRoundingRise = 1e-15;
 // a trial step of a level left with an error under levels all within tolerance, whose first-order
 // reduction of the level's residual is below this fraction of the tolerance (5e-10 m at 1e-6 m),
 // is not taken when it raises a level below (a level above left with an error keeps every step:
-// skipping one there changed the levels between it and the one below by 8e-8): a level out of reach on a flat optimum, whose Newton step runs long along the flat
-// directions, would otherwise undo the rest pose's step every iteration to win 1e-11 of itself
+// skipping one there changed the levels between it and the one below by 8e-8): a level out of
+// reach on a flat optimum, whose Newton step runs long along the flat directions, would otherwise
+// undo the rest pose's step every iteration to win 1e-11 of itself
 constexpr double kNoiseTrade = 5e-4;
 constexpr double kNoiseFloor = 1e-12;       // a residual this small is rounding: no step is tried
 // settling: short of convergence, the solve stops only after kQuietIterations iterations in a row
@@ -1202,21 +1202,15 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                     const double realised = (before - group.residual) * (before + group.residual);
                     const bool armijo = group.residual <= before && (promised <= 0.0 || realised >= 1e-4 * promised);
                     accepted = !w.higherLevelsWorse(k) && (armijo || w.higherLevelImproved(k));
-                    // a gain at rounding level does not buy a loss below (kNoiseTrade)
-                    if (accepted && modelSlope < kNoiseTrade * options.tolerance * before && w.levelHasError(k, options.tolerance) && w.aboveMet(k, options.tolerance) && !w.higherLevelImproved(k) && w.lowerLevelsWorse(k, lastGroup)) {
-                        accepted = false;
-                        negligible = true;
-                    }
-                    if (accepted && !w.higherLevelImproved(k) && before - group.residual < kNetReduction * before &&
-                        ((!w.nonlinearLevel(k) && w.higherLevelsWorse(k, kRoundingRise)) ||
-                         (w.aboveMet(k, options.tolerance) && w.levelHasError(k, options.tolerance) && w.lowerLevelsWorse(k, lastGroup)))) {
-                        accepted = false;
-                        negligible = true;
-                    }
-                    // nor does a trial whose realised gain is at rounding level (kNoiseGain of ½‖e‖²)
-                    if (accepted && !w.higherLevelImproved(k) && realised < kNoiseGain * before * before) {
-                        accepted = false;
-                        negligible = true;
+                    // a gain at rounding level buys no loss elsewhere (kNoiseTrade, kNetReduction,
+                    // kRoundingRise), and a realised gain below kNoiseGain of ½‖e‖² is no gain
+                    if (accepted && !w.higherLevelImproved(k)) {
+                        const bool littleGain = before - group.residual < kNetReduction * before;
+                        const bool tradesBelow = w.aboveMet(k, options.tolerance) && w.levelHasError(k, options.tolerance) && w.lowerLevelsWorse(k, lastGroup);
+                        negligible = (tradesBelow && (littleGain || modelSlope < kNoiseTrade * options.tolerance * before)) ||
+                                     (littleGain && !w.nonlinearLevel(k) && w.higherLevelsWorse(k, kRoundingRise)) ||
+                                     realised < kNoiseGain * before * before;
+                        accepted = !negligible;
                     }
                     if (!accepted)
                         alpha = alpha > 1.0 ? 1.0 : 0.5 * alpha;
