@@ -169,6 +169,13 @@ constexpr double kLimitSnap = 1e-6;
 // converges linearly (a singular or out-of-reach optimum): it switches to the Newton step
 constexpr double kSlowReduction = 0.1;
 constexpr int kSlowIterations = 3;
+// a level that has taken Newton's steps for kNewtonRun iterations in a row and lowered its
+// residual by less than a relative kNewtonRunReduction over them goes back to Gauss–Newton, as a
+// solve started afresh where it stands would: on iCub's hand 1.8 m out of reach, Newton's μ
+// settles into a cycle of a full step and one the line search cuts to 2⁻¹⁰ (0.006 m gained in
+// 200 iterations), where a fresh start's Gauss–Newton steps take it to its optimum in 20
+constexpr int kNewtonRun = 20;
+constexpr double kNewtonRunReduction = 1e-3;
 
 // Scale. The dense decompositions of a level with r rows over n degrees of freedom cost about
 // r n min(r, n) multiply-adds and r n doubles: a rest pose over thousands of joints needs
@@ -346,8 +353,11 @@ struct Solver::Workspace {
             }
         }
 
+        int newtonRun = 0;            // iterations in a row with Newton's steps
+        double runStart = 0.0;        // the residual when they began
         void resetNewton()
         {
+            newtonRun = 0;
             newtonOn = false;
             slow = 0;
             usedNewton = false;
@@ -1250,6 +1260,17 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             } else if (worthStep)
                 w.evaluate(model, w.q, lastGroup);
             group.ref = group.residual;
+            // restart: Newton's steps that gained less than kNewtonRunReduction in kNewtonRun
+            if (!group.newtonOn)
+                group.newtonRun = 0;
+            else if (group.newtonRun++ == 0)
+                group.runStart = before;
+            if (group.newtonRun >= kNewtonRun) {
+                if (group.runStart - group.residual < kNewtonRunReduction * group.runStart)
+                    group.resetNewton();
+                else
+                    group.newtonRun = 0;
+            }
             // stall test: the distance left to this level's optimum, extrapolated geometrically
             const double left = predicted / (1.0 - std::clamp(std::abs(rate), 0.0, 0.99));
             if (accepted && left > 0.5 * options.tolerance)

@@ -152,6 +152,7 @@ private slots:
     void rhomboidJustOutOfReachSettles();
     void wholeBodyFarOutOfReachSettles();
     void wholeBodyTargetsSettleWithinTheBudget();
+    void sharedHumanoidTargetsSettleWithinTheBudget();
     void levelStepLeavesTheLevelsAbove();
     void stabilisationKeepsNearSingularLevelsAbove();
     void balanceRegionLeavesTheBodyFree();
@@ -742,6 +743,33 @@ void TestSolver::wholeBodyTargetsSettleWithinTheBudget()
         QVERIFY2(c.status != SolveStatus::BudgetExhausted, qPrintable(QString("target %1: %2 iterations").arg(i).arg(c.iterations)));
         QVERIFY2(c.settled, qPrintable(QString("target %1: 10 more iterations move a joint by %2").arg(i).arg(c.lastMotion)));
         QCOMPARE(c.worseLevel, 0);
+    }
+}
+
+void TestSolver::sharedHumanoidTargetsSettleWithinTheBudget()
+{
+    // targets of bench_reach's 1000 on the humanoids from outside the project:
+    // - iCub's 477, 623, 817 and 953, 1.7 to 2.3 m out of reach: the hand's Newton steps ran out
+    //   the 200 iterations, in a cycle of a full step and one cut to 2⁻¹⁰, or converging linearly
+    //   (a fresh start from iteration 100 reaches the optimum in 20), until a run of Newton's steps
+    //   that gains too little goes back to Gauss–Newton;
+    // - Wolfgang's 152, reached: its rest pose moved 2.3e-5 rad in 10 more iterations
+    MARIONETTE_REQUIRE_SHARED_ROBOTS();
+    const std::vector<std::pair<test::Humanoid, std::vector<int>>> cases = {{test::humanoids()[2], {477, 623, 817, 953}},
+                                                                           {test::humanoids()[1], {152}}};
+    for (const auto& [robot, indices] : cases) {
+        auto loaded = loadUrdfFile(test::sharedRobotPath(QString::fromStdString(robot.urdf)));
+        QVERIFY2(loaded.ok(), loaded ? "" : loaded.error().message().c_str());
+        const Model& model = *loaded->model;
+        Solver solver(loaded->model);
+        const auto thousand = test::handTargets(model, robot, 500, 16);
+        for (int i : indices) {
+            const test::SweepCase c = test::sweepCase(solver, model, robot, thousand[i]);
+            const QString what = QString::fromStdString(robot.name) + QString(" target %1").arg(i);
+            QVERIFY2(c.status != SolveStatus::BudgetExhausted, qPrintable(what + QString(": %1 iterations, hand %2 m short").arg(c.iterations).arg(c.handResidual)));
+            QVERIFY2(c.settled, qPrintable(what + QString(": 10 more iterations move a joint by %1").arg(c.lastMotion)));
+            QCOMPARE(c.worseLevel, 0);
+        }
     }
 }
 
