@@ -43,8 +43,10 @@
 //       methods) rather than clamped; when that leaves it no descent step it is projected onto
 //       the limits instead (Bertsekas 1982), and failing that the Gauss–Newton step is taken; a
 //       Newton step the step-size control rejects, or one that shortening leaves at rounding
-//       level, returns the level to Gauss–Newton; a shortened step keeps its compensation of
-//       the clamped joints whole, so it stays in the nullspace of the levels above.
+//       level, returns the level to Gauss–Newton, and so do twenty Newton iterations in a row
+//       that lower the level by less than a relative 1e-3 (a restart of the method, which may
+//       switch again later); a shortened step keeps its compensation of the clamped joints
+//       whole, so it stays in the nullspace of the levels above.
 //   - trades at rounding level are not taken: a trial that lowers its level by less than a
 //     relative 1e-9 may not raise a level below (under levels within tolerance), nor, for a level
 //     of linear tasks, a level above beyond rounding; and no trial is kept whose realised gain
@@ -63,9 +65,10 @@
 // levels above, and the nudge is kept (and the solve goes on) when the level falls by more than
 // a relative 1e-9 — a deterministic restart confined to what the first-order model cannot see.
 //
-// Not solved: about 0.2 % of whole-body solves toward random hand targets still spend the budget,
-// mostly iCub's hand two robot heights beside or below its feet, joint after joint reaching its
-// limit (measured by tests/bench/bench_reach; docs/developer-guide.md).
+// Not solved: 2 of 3000 whole-body solves toward random hand targets still spend the budget and
+// do not settle (the kid's hand 6 mm short, whose rest pose cycles with the hand over a nearly
+// singular foot Jacobian; iCub's hand two robot heights away, whose Newton steps converge only
+// linearly), measured by tests/bench/bench_reach (docs/developer-guide.md).
 
 #include "marionette/solver.hpp"
 
