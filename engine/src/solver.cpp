@@ -179,6 +179,10 @@ constexpr int kSlowIterations = 3;
 // 200 iterations), where a fresh start's Gauss–Newton steps take it to its optimum in 20
 constexpr int kNewtonRun = 20;
 constexpr double kNewtonRunReduction = 1e-3;
+// a run of Newton's steps this long that converges linearly is offered their extrapolation (not
+// earlier: from the fifth iteration on, Wolfgang's hand 1.9 m out of reach stops where a fresh
+// start still moves it 1.2e-4 rad)
+constexpr int kNewtonBoostRun = 10;
 
 // Scale. The dense decompositions of a level with r rows over n degrees of freedom cost about
 // r n min(r, n) multiply-adds and r n doubles: a rest pose over thousands of joints needs
@@ -1168,7 +1172,15 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             // (signed: ρ < 0 when the steps alternate, and then α < 1)
             const double lastSquared = group.lastStep.squaredNorm();
             const double rate = group.lastPredicted > 0.0 && lastSquared > 0.0 ? w.dq.dot(group.lastStep) / lastSquared : 0.0;
-            const double boost = !group.usedNewton && ((rate > 0.05 && rate < 0.95) || rate < -0.05) ? std::min(1.0 / (1.0 - rate), 8.0) : 1.0;
+            double boost = !group.usedNewton && ((rate > 0.05 && rate < 0.95) || rate < -0.05) ? std::min(1.0 / (1.0 - rate), 8.0) : 1.0;
+            // so is a nonlinear level kNewtonBoostRun iterations into a run of Newton's steps
+            // whose step shrinks by 0.6–0.8 along the same direction (cosine above 0.95): it
+            // converges to a degenerate minimum, where the residual grows as the fourth power
+            // along that direction and Newton's iterates shrink by 2/3, so that the sum is 3 steps
+            // (iCub's hand 1.6 m out of reach took 263 iterations without)
+            if (group.usedNewton && rate >= 0.6 && rate <= 0.8 && group.newtonRun >= kNewtonBoostRun && w.nonlinearLevel(k) &&
+                w.dq.dot(group.lastStep) > 0.95 * std::sqrt(lastSquared * w.dq.squaredNorm()))
+                boost = std::min(1.0 / (1.0 - rate), 5.0);
             // Armijo: a trial must realise a fraction of the decrease its linear model predicts
             group.u.noalias() = w.jraw.middleRows(group.row0, group.rows) * w.dq;
             double modelSlope = w.e.segment(group.row0, group.rows).dot(group.u);

@@ -753,9 +753,11 @@ void TestSolver::sharedHumanoidTargetsSettleWithinTheBudget()
     //   the 200 iterations, in a cycle of a full step and one cut to 2⁻¹⁰, or converging linearly
     //   (a fresh start from iteration 100 reaches the optimum in 20), until a run of Newton's steps
     //   that gains too little goes back to Gauss–Newton;
+    // - iCub's 643, 1.6 m out of reach: Newton's steps shrank by 2/3 an iteration toward a
+    //   degenerate minimum (263 iterations), until they were offered their extrapolation;
     // - Wolfgang's 152, reached: its rest pose moved 2.3e-5 rad in 10 more iterations
     MARIONETTE_REQUIRE_SHARED_ROBOTS();
-    const std::vector<std::pair<test::Humanoid, std::vector<int>>> cases = {{test::humanoids()[2], {477, 623, 817, 953}},
+    const std::vector<std::pair<test::Humanoid, std::vector<int>>> cases = {{test::humanoids()[2], {477, 623, 643, 817, 953}},
                                                                            {test::humanoids()[1], {152}}};
     for (const auto& [robot, indices] : cases) {
         auto loaded = loadUrdfFile(test::sharedRobotPath(QString::fromStdString(robot.urdf)));
