@@ -47,6 +47,8 @@
 //       that lower the level by less than a relative 1e-3 (a restart of the method, which may
 //       switch again later); a shortened step keeps its compensation of the clamped joints
 //       whole, so it stays in the nullspace of the levels above.
+//     a nonlinear level ten iterations into a run of Newton's steps that shrink by 0.6–0.8
+//     along one direction is offered their sum too (a degenerate minimum);
 //   - trades at rounding level are not taken: a trial that lowers its level by less than a
 //     relative 1e-9 may not raise a level below (under levels within tolerance), nor, for a level
 //     of linear tasks, a level above beyond rounding; and no trial is kept whose realised gain
@@ -65,10 +67,9 @@
 // levels above, and the nudge is kept (and the solve goes on) when the level falls by more than
 // a relative 1e-9 — a deterministic restart confined to what the first-order model cannot see.
 //
-// Not solved: 2 of 3000 whole-body solves toward random hand targets still spend the budget and
-// do not settle (the kid's hand 6 mm short, whose rest pose cycles with the hand over a nearly
-// singular foot Jacobian; iCub's hand two robot heights away, whose Newton steps converge only
-// linearly), measured by tests/bench/bench_reach (docs/developer-guide.md).
+// Not solved: 1 of 3000 whole-body solves toward random hand targets still spends the budget and
+// does not settle (the kid's hand 6 mm short, whose rest pose cycles with the levels above over a
+// nearly singular foot Jacobian), measured by tests/bench/bench_reach (docs/developer-guide.md).
 
 #include "marionette/solver.hpp"
 
@@ -1174,10 +1175,10 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             const double rate = group.lastPredicted > 0.0 && lastSquared > 0.0 ? w.dq.dot(group.lastStep) / lastSquared : 0.0;
             double boost = !group.usedNewton && ((rate > 0.05 && rate < 0.95) || rate < -0.05) ? std::min(1.0 / (1.0 - rate), 8.0) : 1.0;
             // so is a nonlinear level kNewtonBoostRun iterations into a run of Newton's steps
-            // whose step shrinks by 0.6–0.8 along the same direction (cosine above 0.95): it
-            // converges to a degenerate minimum, where the residual grows as the fourth power
-            // along that direction and Newton's iterates shrink by 2/3, so that the sum is 3 steps
-            // (iCub's hand 1.6 m out of reach took 263 iterations without)
+            // whose step shrinks by 0.6–0.8 along the same direction (cosine above 0.95), as
+            // Newton's iterates do toward a degenerate minimum (a residual quartic along that
+            // direction: each step 2/3 of the one before, their sum 3 steps); iCub's hand 1.6 m
+            // out of reach took 263 iterations without
             if (group.usedNewton && rate >= 0.6 && rate <= 0.8 && group.newtonRun >= kNewtonBoostRun && w.nonlinearLevel(k) &&
                 w.dq.dot(group.lastStep) > 0.95 * std::sqrt(lastSquared * w.dq.squaredNorm()))
                 boost = std::min(1.0 / (1.0 - rate), 5.0);
