@@ -303,6 +303,8 @@ struct Solver::Workspace {
         bool newtonAllowed = false;   // allocated: the robot is small enough
         bool newtonOn = false;        // the level converges slowly: its steps use H
         int slow = 0;                 // iterations in a row with less than kSlowReduction
+        int newtonRun = 0;            // iterations in a row with Newton's steps
+        double runStart = 0.0;        // the residual when they began
         bool usedNewton = false;      // the last step came from Newton's model
         double mu = 0.0, nu = 2.0;
         double modelGain = 0.0;       // reduction of ½‖e‖² the model promises for the full step
@@ -361,8 +363,6 @@ struct Solver::Workspace {
             }
         }
 
-        int newtonRun = 0;            // iterations in a row with Newton's steps
-        double runStart = 0.0;        // the residual when they began
         void resetNewton()
         {
             newtonRun = 0;
