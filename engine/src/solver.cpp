@@ -35,9 +35,10 @@
 //     a level with a non-linear task whose residual fell by less than 10 % in three iterations in
 //       a row (out of reach, or an optimum at a singularity: the second-order term Gauss–Newton
 //       leaves out is as large as JᵀJ there), or of linear tasks in ten under levels all within
-//       tolerance (the rest pose on a reached hand's curved manifold), takes Newton steps instead: the Hessian of its
-//       Lagrangian ½‖e‖² + λᵀc (the levels above held, λ their least-squares multipliers) by
-//       forward differences of the gradient, (N H N + μI) v = N Jᵀe with a Levenberg–Marquardt μ
+//       tolerance (the rest pose on a reached hand's curved manifold), takes Newton steps
+//       instead: the Hessian of its Lagrangian ½‖e‖² + λᵀc (the levels above held, λ their
+//       least-squares multipliers) by forward differences of the gradient,
+//       (N H N + μI) v = N Jᵀe with a Levenberg–Marquardt μ
 //       (Nielsen's update), the reduced-Hessian step of SQP (Nocedal & Wright, ch. 18),
 //       shortened so that it stops on the first limit it meets (the ratio test of active-set
 //       methods) rather than clamped; when that leaves it no descent step it is projected onto
@@ -62,10 +63,11 @@
 // next would repeat them), so that what is returned is a fixed point of the iteration. Before
 // that last stop, a level that still has an error and whose J N has lost rank (fewer
 // independent directions than its rows and the joints the levels above leave free: a stretched
-// arm) may sit on a saddle where its gradient vanishes; it is nudged once per solve by 0.05 rad along a fixed direction projected into the
-// nullspace of the levels above and off the directions it sees, both ways, restored onto the
-// levels above, and the nudge is kept (and the solve goes on) when the level falls by more than
-// a relative 1e-9 — a deterministic restart confined to what the first-order model cannot see.
+// arm) may sit on a saddle where its gradient vanishes; it is nudged once per solve by 0.05 rad
+// along a fixed direction projected into the nullspace of the levels above and off the
+// directions it sees, both ways, restored onto the levels above, and the nudge is kept (and the
+// solve goes on) when the level falls by more than a relative 1e-9 — a deterministic restart
+// confined to what the first-order model cannot see.
 //
 // Not solved: 1 of 3000 whole-body solves toward random hand targets still spends the budget and
 // does not settle (the kid's hand 6 mm short, whose rest pose cycles with the levels above over a
