@@ -28,8 +28,8 @@
 //       halved its residual (lexicographic acceptance, after Kanoun, Lamiraux & Wieber 2011);
 //       when the second-order drift of a large step breaks the levels above, a stacked
 //       Gauss–Newton step of those levels is applied at the trial point first (restoration); a
-//       trial whose first-order gain is at rounding level (kNoiseTrade) and that raises a level
-//       below is not taken;
+//       trial whose first-order or realised gain is at noise level (kNoiseTrade) and that raises
+//       a level below is not taken;
 //     a level converging linearly (a non-zero residual on a curved nullspace) is first offered
 //       the extrapolated step α = 1 / (1 − ρ), ρ the signed ratio of its last two steps;
 //     a level with a non-linear task whose residual fell by less than 10 % in three iterations in
@@ -152,7 +152,13 @@ constexpr double kRoundingRise = 1e-15;
 // is not taken when it raises a level below (a level above left with an error keeps every step:
 // skipping one there changed the levels between it and the one below by 8e-8): a level out of
 // reach on a flat optimum, whose Newton step runs long along the flat directions, would otherwise
-// undo the rest pose's step every iteration to win 1e-11 of itself
+// undo the rest pose's step every iteration to win 1e-11 of itself. Nor is a trial whose realised
+// reduction is below it (5e-10 m): the line search goes on halving it, and stops once the first-order
+// gain of the shortened step is below it too. A hand 5.7 mm out of reach whose first-order model
+// promised 6e-10 m won 3e-11 m back of what the feet's and the centre of mass's corrections had cost
+// it, and moved the rest pose 3e-5 rad either way, in a cycle that spent the budget. A level held
+// this way is nudged (the singular-seed escape) in that iteration: at the stretched legs of the zero
+// pose, the hands of a crouch gain that little while leaving a saddle, and the nudge finds the way out
 constexpr double kNoiseTrade = 5e-4;
 constexpr double kNoiseFloor = 1e-12;       // a residual this small is rounding: no step is tried
 // settling: short of convergence, the solve stops only after kQuietIterations iterations in a row
@@ -438,7 +444,7 @@ struct Solver::Workspace {
     bool rankDeficient(int k) const;
     bool escape(const Model& model, int k, int lastGroup);
     bool higherLevelImproved(int k) const;
-    void restore(const Model& model, int k, int lastGroup);
+    void restore(const Model& model, int k, int lastGroup, int sweeps = 0);
     void clampInto(Eigen::VectorXd& config) const { config = config.cwiseMax(lower).cwiseMin(upper); }
     // whether joint i at `value` is on a limit (within kLimitSnap), and on one that a motion in
     // the sign of `direction` pushes it beyond
@@ -544,8 +550,9 @@ bool Solver::Workspace::rankDeficient(int k) const
 // Escape from a singular stall of level k: the fixed direction s (sᵢ = cos(1 + 2.3 i)) projected
 // into the nullspace of the levels above (N³, eq. 5.9) and off the directions level k sees
 // (σ² > λ₀), scaled to 0.05 rad (or m) at most, tried both ways; each trial is restored onto the
-// levels above and kept when none of them is worse and level k falls by more than a relative
-// 1e-9. Needs levelStep(k) at the current q.
+// levels above (kSlowRestorationSweeps sweeps: the second-order drift of a 0.05 rad nudge left
+// the kid's pinned foot 3.5e-9 m off after two) and kept when none of them is worse and level k
+// falls by more than a relative 1e-9. Needs levelStep(k) at the current q.
 bool Solver::Workspace::escape(const Model& model, int k, int lastGroup)
 {
     Group& g = groups[k];
@@ -588,7 +595,7 @@ bool Solver::Workspace::escape(const Model& model, int k, int lastGroup)
         clampInto(qTrial);
         evaluate(model, qTrial, lastGroup);
         if (k > 0)
-            restore(model, k, lastGroup);
+            restore(model, k, lastGroup, kSlowRestorationSweeps);
         if (!higherLevelsWorse(k) && g.residual < best) {
             best = g.residual;
             dqRestore = qTrial;
@@ -616,13 +623,14 @@ bool Solver::Workspace::higherLevelImproved(int k) const
 // (Ĵᵀ(ĴĴᵀ + λI)⁻¹ ê with λ = ½‖ê‖² + ε), joints at their limits held, until none is worse
 // than after its own step by more than kPrioritySlack (kRestorationSlack when level k has only
 // linear tasks and has slowed down under levels within tolerance). Second-order drift is small,
-// so one or two steps suffice (kSlowRestorationSweeps for a level of linear tasks that creeps).
-void Solver::Workspace::restore(const Model& model, int k, int lastGroup)
+// so one or two steps suffice (kSlowRestorationSweeps for a level of linear tasks that creeps,
+// or as many as `sweepsWanted` when given).
+void Solver::Workspace::restore(const Model& model, int k, int lastGroup, int sweepsWanted)
 {
     Group& g = groups[k];
     const int m = g.row0;
     const double slack = nonlinearLevel(k) || g.slow < kSlowIterations || !aboveMet(k, tolerance) ? kPrioritySlack : kRestorationSlack;
-    const int sweeps = slack == kRestorationSlack && g.slow >= kCreepIterations ? kSlowRestorationSweeps : kRestorationSweeps;
+    const int sweeps = sweepsWanted > 0 ? sweepsWanted : slack == kRestorationSlack && g.slow >= kCreepIterations ? kSlowRestorationSweeps : kRestorationSweeps;
     for (int sweep = 0; sweep < sweeps && higherLevelsWorse(k, slack); ++sweep) {
         jacobians(model, k - 1);
         for (int i = 0; i < n; ++i)
@@ -1152,6 +1160,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         bool limitsActive = false;
         bool stepped = false; // some level had a step worth trying
         bool improving = false;
+        int noiseHeld = -1; // the first level whose step the realised-noise rule refused
         for (auto& group : w.groups)
             group.start = group.residual;
         for (int k = 0; k <= lastGroup; ++k) {
@@ -1235,10 +1244,14 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                     if (accepted && !w.higherLevelImproved(k)) {
                         const bool littleGain = before - group.residual < kNetReduction * before;
                         const bool tradesBelow = w.aboveMet(k, options.tolerance) && w.levelHasError(k, options.tolerance) && w.lowerLevelsWorse(k, lastGroup);
-                        negligible = (tradesBelow && (littleGain || modelSlope < kNoiseTrade * options.tolerance * before)) ||
+                        const double noise = kNoiseTrade * options.tolerance;
+                        const bool noiseRealised = tradesBelow && before - group.residual < noise;
+                        negligible = (tradesBelow && (littleGain || modelSlope < noise * before || (noiseRealised && 0.5 * promised < noise * before))) ||
                                      (littleGain && !w.nonlinearLevel(k) && w.higherLevelsWorse(k, kRoundingRise)) ||
                                      realised < kNoiseGain * before * before;
-                        accepted = !negligible;
+                        accepted = !negligible && !noiseRealised;
+                        if (noiseRealised && noiseHeld < 0)
+                            noiseHeld = k;
                     }
                     if (!accepted)
                         alpha = alpha > 1.0 ? 1.0 : 0.5 * alpha;
@@ -1313,19 +1326,21 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         // stall: no level has a meaningful distance left to its optimum. A level stalled at a
         // singular configuration (its J N has lost rank, as a stretched arm's does) may sit on a
         // saddle where its gradient vanishes: it is nudged once along the directions it cannot see
-        // at first order, and the solve goes on when that lowers it
+        // at first order, and the solve goes on when that lowers it. A level whose step was refused
+        // for a gain at noise level (kNoiseTrade) is nudged at once, without waiting for the stall
         // an iteration in which no level had a step worth trying, or one that moved nothing at all
         // after another that did not either, repeats itself: the configuration is a fixed point of
         // the iteration without waiting for the count
         const double motion = (w.q - w.qStart).lpNorm<Eigen::Infinity>();
         quiet = !stepped || (motion == 0.0 && still) ? kQuietIterations : motion < kQuietMotion ? quiet + 1 : 0;
         still = motion == 0.0;
-        if (!improving && quiet >= kQuietIterations && !allConverged()) {
+        const bool stalled = !improving && quiet >= kQuietIterations;
+        if ((stalled || noiseHeld >= 0) && !allConverged()) {
             // the nudge counts as an iteration: a solve with none left returns where it settled
             bool escaped = false;
             for (int k = 0; k <= lastGroup && !escaped && iterations < options.maxIterations; ++k) {
                 Workspace::Group& group = w.groups[k];
-                if (group.escaped || !w.levelHasError(k, options.tolerance) || group.residual <= kNoiseFloor)
+                if (group.escaped || !w.levelHasError(k, options.tolerance) || group.residual <= kNoiseFloor || (!stalled && k != noiseHeld))
                     continue;
                 w.jacobians(model, k);
                 w.levelStep(k, w.q, w.dq);
@@ -1348,8 +1363,10 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                 still = false;
                 continue;
             }
-            result.status = limitsActive ? SolveStatus::LimitedByJointLimits : SolveStatus::ClosestReachable;
-            break;
+            if (stalled) {
+                result.status = limitsActive ? SolveStatus::LimitedByJointLimits : SolveStatus::ClosestReachable;
+                break;
+            }
         }
     }
 

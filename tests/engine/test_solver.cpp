@@ -737,8 +737,11 @@ void TestSolver::wholeBodyTargetsSettleWithinTheBudget()
     // - 9 and 259, out of reach: the rest pose stopped where its trials failed at every step
     //   length, the restoration trading the feet against the hand (1.6e-4 and 2.2e-4 rad);
     // - 929, out of reach: it spent the budget on trials that gained rounding of the hand's
-    //   residual (now 38 iterations)
-    for (int i : {574, 9, 259, 929}) {
+    //   residual (now 38 iterations);
+    // - 856, 5.7 mm out of reach: the hand's steps won back 3e-11 m of what the feet's and the
+    //   centre of mass's corrections had cost it while moving the rest pose 3e-5 rad either way, a
+    //   cycle that spent the budget (now 26 iterations, settled)
+    for (int i : {574, 9, 259, 929, 856}) {
         const test::SweepCase c = test::sweepCase(solver, *model, robot, thousand[i]);
         QVERIFY2(c.status != SolveStatus::BudgetExhausted, qPrintable(QString("target %1: %2 iterations").arg(i).arg(c.iterations)));
         QVERIFY2(c.settled, qPrintable(QString("target %1: 10 more iterations move a joint by %2").arg(i).arg(c.lastMotion)));
