@@ -444,7 +444,7 @@ struct Solver::Workspace {
     bool rankDeficient(int k) const;
     bool escape(const Model& model, int k, int lastGroup);
     bool higherLevelImproved(int k) const;
-    void restore(const Model& model, int k, int lastGroup, int sweeps = 0);
+    void restore(const Model& model, int k, int lastGroup, int sweepsWanted = 0);
     void clampInto(Eigen::VectorXd& config) const { config = config.cwiseMax(lower).cwiseMin(upper); }
     // whether joint i at `value` is on a limit (within kLimitSnap), and on one that a motion in
     // the sign of `direction` pushes it beyond
@@ -1327,8 +1327,8 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
         // singular configuration (its J N has lost rank, as a stretched arm's does) may sit on a
         // saddle where its gradient vanishes: it is nudged once along the directions it cannot see
         // at first order, and the solve goes on when that lowers it. A level whose step was refused
-        // for a gain at noise level (kNoiseTrade) is nudged at once, without waiting for the stall
-        // an iteration in which no level had a step worth trying, or one that moved nothing at all
+        // for a gain at noise level (kNoiseTrade) is nudged at once, without waiting for the stall.
+        // An iteration in which no level had a step worth trying, or one that moved nothing at all
         // after another that did not either, repeats itself: the configuration is a fixed point of
         // the iteration without waiting for the count
         const double motion = (w.q - w.qStart).lpNorm<Eigen::Infinity>();
