@@ -29,7 +29,9 @@
 //       when the second-order drift of a large step breaks the levels above, a stacked
 //       Gauss–Newton step of those levels is applied at the trial point first (restoration); a
 //       trial whose first-order or realised gain is at noise level (kNoiseTrade) and that raises
-//       a level below is not taken;
+//       a level below is not taken; a level left with an error under levels within tolerance,
+//       once its own step is refused, is held at its optimum: trials of the levels below may not
+//       raise it beyond rounding (kHeldOptimumRise), since no restoration step wins it back;
 //     a level converging linearly (a non-zero residual on a curved nullspace) is first offered
 //       the extrapolated step α = 1 / (1 − ρ), ρ the signed ratio of its last two steps;
 //     a level with a non-linear task whose residual fell by less than 10 % in three iterations in
@@ -66,12 +68,13 @@
 // arm) may sit on a saddle where its gradient vanishes; it is nudged once per solve by 0.05 rad
 // along a fixed direction projected into the nullspace of the levels above and off the
 // directions it sees, both ways, restored onto the levels above, and the nudge is kept (and the
-// solve goes on) when the level falls by more than a relative 1e-9 — a deterministic restart
-// confined to what the first-order model cannot see.
+// solve goes on) when the level falls by more than a relative 1e-9 and by kNoiseTrade of the
+// tolerance — a deterministic restart confined to what the first-order model cannot see.
 //
-// Not solved: 1 of 3000 whole-body solves toward random hand targets still spends the budget and
-// does not settle (the kid's hand 6 mm short, whose rest pose cycles with the levels above over a
-// nearly singular foot Jacobian), measured by tests/bench/bench_reach (docs/developer-guide.md).
+// Not solved: of 9000 whole-body solves toward random hand targets (tests/bench/bench_reach
+// 3000), 4 on iCub still spend the budget (hands that crawl toward targets within reach, or far
+// out of it, for over 100 iterations before the nudge finds the way) and 7 do not settle
+// (docs/developer-guide.md).
 
 #include "marionette/solver.hpp"
 
@@ -160,6 +163,17 @@ constexpr double kRoundingRise = 1e-15;
 // this way is nudged (the singular-seed escape) in that iteration: at the stretched legs of the zero
 // pose, the hands of a crouch gain that little while leaving a saddle, and the nudge finds the way out
 constexpr double kNoiseTrade = 5e-4;
+// A level left with an error under levels all within tolerance (a hand out of reach under pinned
+// feet and a balanced centre of mass) whose own step is refused stands at its optimum: a minimum
+// where its error is orthogonal to the range of its Jacobian, so that the restoration's
+// Gauss–Newton step for it is nil and nothing wins back what a trial of a level below costs it at
+// second order. Such a trial may raise it by no more than this (rounding) over the least value it
+// has had since a level above it last gained (by kNoiseTrade of the tolerance). With
+// kPrioritySlack instead, the kid's rest pose gained 3.3e-7 an iteration for 2.1e-10 m of its
+// hand, which the hand's next step won back for 9e-6 of the rest pose, a cycle that spent the
+// budget (target 1684 of bench_reach 3000). Not while the level still gains: held from its first
+// step on, 5 of the kid's first 1000 targets within reach were left up to 2.5 cm short
+constexpr double kHeldOptimumRise = 1e-14;
 constexpr double kNoiseFloor = 1e-12;       // a residual this small is rounding: no step is tried
 // settling: short of convergence, the solve stops only after kQuietIterations iterations in a row
 // of which none moved a joint by more than kQuietMotion (rad or m), so that what it returns is a
@@ -282,6 +296,8 @@ struct Solver::Workspace {
         double residual = 0.0; // ‖weighted error‖ of the level
         double ref = 0.0;      // residual after the level's own step in this iteration
         double start = 0.0;    // residual when the iteration began
+        double least = 0.0;       // least residual after the level's own step since a level above last gained
+        bool stationary = false;  // the level's own step in this iteration was refused or not worth trying
         double atTrial = 0.0;  // residual when a level above began its trial steps
         int rank = 0;
         double trace = 0.0;
@@ -429,6 +445,7 @@ struct Solver::Workspace {
     void newtonStep(Group& g, const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& jk);
     bool freeSubspace(Group& g, const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& jk);
     bool higherLevelsWorse(int k, double slack = kPrioritySlack) const;
+    bool heldOptimumRaised(int k) const;
     bool levelHasError(int k, double tolerance) const;
     bool aboveMet(int k, double tolerance) const; // k > 0 and every level above k within tolerance
     bool lowerLevelsWorse(int k, int lastGroup) const; // a level below k above its value at the trial's start
@@ -509,6 +526,17 @@ bool Solver::Workspace::higherLevelsWorse(int k, double slack) const
     return false;
 }
 
+// Whether a trial of level k raised a level above it held at its optimum (kHeldOptimumRise): the
+// first level left with an error under levels all within tolerance, once its own step in this
+// iteration was refused or not worth trying.
+bool Solver::Workspace::heldOptimumRaised(int k) const
+{
+    for (int j = 0; j < k; ++j)
+        if (levelHasError(j, tolerance) && aboveMet(j, tolerance))
+            return groups[j].stationary && groups[j].residual > std::min(groups[j].ref, groups[j].least) + kHeldOptimumRise;
+    return false;
+}
+
 bool Solver::Workspace::lowerLevelsWorse(int k, int lastGroup) const
 {
     for (int j = k + 1; j <= lastGroup; ++j)
@@ -552,7 +580,10 @@ bool Solver::Workspace::rankDeficient(int k) const
 // (σ² > λ₀), scaled to 0.05 rad (or m) at most, tried both ways; each trial is restored onto the
 // levels above (kSlowRestorationSweeps sweeps: the second-order drift of a 0.05 rad nudge left
 // the kid's pinned foot 3.5e-9 m off after two) and kept when none of them is worse and level k
-// falls by more than a relative 1e-9. Needs levelStep(k) at the current q.
+// falls by more than a relative 1e-9 and by kNoiseTrade of the tolerance (a nudge that gained the
+// kid's hand out of reach 2.6e-11 m for 3.5e-11 m of its pinned foot was undone by the next
+// iteration's restoration, and a solve started where it stopped took it again: 8.8e-8 rad, both
+// levels a little worse). Needs levelStep(k) at the current q.
 bool Solver::Workspace::escape(const Model& model, int k, int lastGroup)
 {
     Group& g = groups[k];
@@ -588,7 +619,7 @@ bool Solver::Workspace::escape(const Model& model, int k, int lastGroup)
         return false;
     x *= 0.05 / size;
     const double before = g.residual;
-    double best = before * (1.0 - 1e-9);
+    double best = before - std::max(1e-9 * before, kNoiseTrade * tolerance);
     bool found = false;
     for (const double sign : {1.0, -1.0}) {
         qTrial = q + sign * x;
@@ -1141,6 +1172,10 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
     else
         forwardKinematics(model, w.kin, w.q);
 
+    for (auto& group : w.groups) {
+        group.least = std::numeric_limits<double>::infinity();
+        group.stationary = false;
+    }
     int iterations = 0;
     int quiet = 0;      // iterations in a row that moved no joint by more than kQuietMotion
     bool still = false; // the last iteration moved nothing
@@ -1170,6 +1205,8 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             if (before <= kNoiseFloor) {
                 // nothing to do for this level: it only constrains the levels below
                 group.ref = group.residual;
+                group.least = std::min(group.least, group.ref);
+                group.stationary = true;
                 group.lastPredicted = 0.0;
                 continue;
             }
@@ -1239,6 +1276,7 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                     const double realised = (before - group.residual) * (before + group.residual);
                     const bool armijo = group.residual <= before && (promised <= 0.0 || realised >= 1e-4 * promised);
                     accepted = !w.higherLevelsWorse(k) && (armijo || w.higherLevelImproved(k));
+                    accepted = accepted && !w.heldOptimumRaised(k);
                     // a gain at rounding level buys no loss elsewhere (kNoiseTrade, kNetReduction,
                     // kRoundingRise), and a realised gain below kNoiseGain of ½‖e‖² is no gain
                     if (accepted && !w.higherLevelImproved(k)) {
@@ -1291,6 +1329,11 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             } else if (worthStep)
                 w.evaluate(model, w.q, lastGroup);
             group.ref = group.residual;
+            bool aboveGained = false;
+            for (int j = 0; j < k; ++j)
+                aboveGained |= w.groups[j].start - w.groups[j].residual > kNoiseTrade * options.tolerance;
+            group.least = aboveGained ? group.ref : std::min(group.least, group.ref);
+            group.stationary = !accepted;
             // restart: Newton's steps that gained less than kNewtonRunReduction in kNewtonRun
             if (!group.newtonOn)
                 group.newtonRun = 0;
@@ -1357,8 +1400,10 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
             }
             if (escaped) {
                 ++iterations;
-                for (auto& group : w.groups)
+                for (auto& group : w.groups) {
                     group.lastPredicted = 0.0;
+                    group.least = std::numeric_limits<double>::infinity();
+                }
                 quiet = 0;
                 still = false;
                 continue;
