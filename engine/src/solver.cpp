@@ -54,8 +54,10 @@
 //     along one direction is offered their sum too (a degenerate minimum);
 //   - trades at rounding level are not taken: a trial that lowers its level by less than a
 //     relative 1e-9 may not raise a level below (under levels within tolerance), nor, for a level
-//     of linear tasks, a level above beyond rounding; and no trial is kept whose realised gain
-//     is below 1e-12 of its ½‖e‖².
+//     of linear tasks, a level above beyond rounding; one of a level left with an error under
+//     levels within tolerance that lowers it by less than kNoiseTrade of the tolerance may not
+//     raise a level above beyond rounding either; and no trial is kept whose realised gain is
+//     below 1e-12 of its ½‖e‖².
 // Stops when every task is within tolerance, or at the iteration or time budget, or when the
 // iteration has settled (closest reachable, or limited by joint limits when joints were clamped):
 // no level's extrapolated distance to its optimum exceeds half the tolerance (or the iteration
@@ -72,9 +74,8 @@
 // tolerance — a deterministic restart confined to what the first-order model cannot see.
 //
 // Not solved: of 9000 whole-body solves toward random hand targets (tests/bench/bench_reach
-// 3000), 4 on iCub still spend the budget (hands that crawl toward targets within reach, or far
-// out of it, for over 100 iterations before the nudge finds the way) and 7 do not settle
-// (docs/developer-guide.md).
+// 3000), 1 on iCub still spends the budget (a hand 4.3 cm out of reach still moving at the 200th
+// iteration) and 2 do not settle (docs/developer-guide.md).
 
 #include "marionette/solver.hpp"
 
@@ -144,6 +145,14 @@ constexpr double kNetReduction = 1e-9;
 //   kNetReduction of it): else a hand out of reach whose Newton step gains 1e-10 of itself raises
 //   the rest pose by 1.7e-5, which the rest pose wins back over the next three iterations, in a
 //   cycle that spends the budget.
+// And a level left with an error under levels within tolerance whose trial lowers it by less than
+// kNoiseTrade of the tolerance buys no loss beyond rounding in a level above either, nonlinear or
+// not: the kid's hand 4.7 cm out of reach (target 1366 of bench_reach 3000) took a step that won
+// 4.4e-13 m of itself while moving 1e-4 rad along its flat optimum, raising the centre of mass by
+// 1.3e-11 m, whose correction the next iteration raised the hand by 1.8e-11 m; a solve started
+// where it stopped did the same again. A nonlinear level's trial is first restored that tightly
+// (a level of linear tasks restored so is kept for gains of 1e-12 it then wins: 73 solves of
+// 9000 moved again when started afresh).
 // Not a nonlinear level's gains on its own: an arm stretching toward a target out of reach gains
 // less than 1e-9 of its residual an iteration while its finger is still 2e-5 m from the optimum.
 // But no level keeps a trial whose realised gain is rounding (below kNoiseGain of ½‖e‖², the
@@ -461,7 +470,7 @@ struct Solver::Workspace {
     bool rankDeficient(int k) const;
     bool escape(const Model& model, int k, int lastGroup);
     bool higherLevelImproved(int k) const;
-    void restore(const Model& model, int k, int lastGroup, int sweepsWanted = 0);
+    void restore(const Model& model, int k, int lastGroup, int sweepsWanted = 0, double slackWanted = 0.0);
     void clampInto(Eigen::VectorXd& config) const { config = config.cwiseMax(lower).cwiseMin(upper); }
     // whether joint i at `value` is on a limit (within kLimitSnap), and on one that a motion in
     // the sign of `direction` pushes it beyond
@@ -656,11 +665,13 @@ bool Solver::Workspace::higherLevelImproved(int k) const
 // linear tasks and has slowed down under levels within tolerance). Second-order drift is small,
 // so one or two steps suffice (kSlowRestorationSweeps for a level of linear tasks that creeps,
 // or as many as `sweepsWanted` when given).
-void Solver::Workspace::restore(const Model& model, int k, int lastGroup, int sweepsWanted)
+void Solver::Workspace::restore(const Model& model, int k, int lastGroup, int sweepsWanted, double slackWanted)
 {
     Group& g = groups[k];
     const int m = g.row0;
-    const double slack = nonlinearLevel(k) || g.slow < kSlowIterations || !aboveMet(k, tolerance) ? kPrioritySlack : kRestorationSlack;
+    const double slack = slackWanted > 0.0                                                                ? slackWanted
+                         : nonlinearLevel(k) || g.slow < kSlowIterations || !aboveMet(k, tolerance) ? kPrioritySlack
+                                                                                                      : kRestorationSlack;
     const int sweeps = sweepsWanted > 0 ? sweepsWanted : slack == kRestorationSlack && g.slow >= kCreepIterations ? kSlowRestorationSweeps : kRestorationSweeps;
     for (int sweep = 0; sweep < sweeps && higherLevelsWorse(k, slack); ++sweep) {
         jacobians(model, k - 1);
@@ -1280,12 +1291,20 @@ Result<SolveResult> Solver::solve(const TaskStack& stack, const Eigen::VectorXd&
                     // a gain at rounding level buys no loss elsewhere (kNoiseTrade, kNetReduction,
                     // kRoundingRise), and a realised gain below kNoiseGain of ½‖e‖² is no gain
                     if (accepted && !w.higherLevelImproved(k)) {
+                        const double noise = kNoiseTrade * options.tolerance;
+                        const bool noiseGain = w.aboveMet(k, options.tolerance) && w.levelHasError(k, options.tolerance) && before - group.residual < noise;
+                        // what such a gain costs a level above is first restored to rounding
+                        // (kRoundingRise), for a nonlinear level: the target of planar3_line
+                        // reached from the zero pose stopped 2.3e-5 m short of its optimum, its
+                        // last step, 2e-10 m, having left the line 8.7e-11 m off
+                        if (noiseGain && w.nonlinearLevel(k) && w.higherLevelsWorse(k, kRoundingRise))
+                            w.restore(model, k, lastGroup, kSlowRestorationSweeps, kRoundingRise);
                         const bool littleGain = before - group.residual < kNetReduction * before;
                         const bool tradesBelow = w.aboveMet(k, options.tolerance) && w.levelHasError(k, options.tolerance) && w.lowerLevelsWorse(k, lastGroup);
-                        const double noise = kNoiseTrade * options.tolerance;
-                        const bool noiseRealised = tradesBelow && before - group.residual < noise;
+                        const bool noiseRealised = tradesBelow && noiseGain;
                         negligible = (tradesBelow && (littleGain || modelSlope < noise * before || (noiseRealised && 0.5 * promised < noise * before))) ||
                                      (littleGain && !w.nonlinearLevel(k) && w.higherLevelsWorse(k, kRoundingRise)) ||
+                                     (noiseGain && (w.higherLevelsWorse(k, kRoundingRise) || group.residual >= before)) ||
                                      realised < kNoiseGain * before * before;
                         accepted = !negligible && !noiseRealised;
                         if (noiseRealised && noiseHeld < 0)
