@@ -73,9 +73,10 @@
 // solve goes on) when the level falls by more than a relative 1e-9 and by kNoiseTrade of the
 // tolerance — a deterministic restart confined to what the first-order model cannot see.
 //
-// Not solved: of 9000 whole-body solves toward random hand targets (tests/bench/bench_reach
-// 3000), 1 on iCub still spends the budget (a hand 4.3 cm out of reach still moving at the 200th
-// iteration) and 2 do not settle (docs/developer-guide.md).
+// Not solved: of 9000 whole-body solves toward random hand targets no fix was traced on (3001 to
+// 6000 of tests/bench/bench_reach 6000), 3 on iCub still spend the budget (hands 3–6 cm out of
+// reach that slide along a nearly flat valley of their optimum, 5e-8 m an iteration) and 7 do not
+// settle (docs/developer-guide.md).
 
 #include "marionette/solver.hpp"
 
