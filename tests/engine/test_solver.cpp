@@ -740,9 +740,16 @@ void TestSolver::wholeBodyTargetsSettleWithinTheBudget()
     //   residual (now 38 iterations);
     // - 856, 5.7 mm out of reach: the hand's steps won back 3e-11 m of what the feet's and the
     //   centre of mass's corrections had cost it while moving the rest pose 3e-5 rad either way, a
-    //   cycle that spent the budget (now 26 iterations, settled)
-    for (int i : {574, 9, 259, 929, 856}) {
-        const test::SweepCase c = test::sweepCase(solver, *model, robot, thousand[i]);
+    //   cycle that spent the budget (now 26 iterations, settled);
+    // and two of the 2000 targets after those 1000 (bench_reach 3000, whose first 1000 are these):
+    // - 1684, 9.9 cm out of reach: the rest pose gained 3.3e-7 an iteration for 2.1e-10 m of the
+    //   hand at its optimum, which the hand's step won back for 9e-6 of the rest pose, a cycle
+    //   that spent the budget (before the held optimum, kHeldOptimumRise);
+    // - 1366, 4.7 cm out of reach: a hand step that won 4.4e-13 m raised the centre of mass by
+    //   1.3e-11 m, whose correction then raised the hand (1.1e-4 rad when started afresh)
+    const auto more = test::handTargets(*model, robot, 1500, 16);
+    for (int i : {574, 9, 259, 929, 856, 1684, 1366}) {
+        const test::SweepCase c = test::sweepCase(solver, *model, robot, more[i]);
         QVERIFY2(c.status != SolveStatus::BudgetExhausted, qPrintable(QString("target %1: %2 iterations").arg(i).arg(c.iterations)));
         QVERIFY2(c.settled, qPrintable(QString("target %1: 10 more iterations move a joint by %2").arg(i).arg(c.lastMotion)));
         QCOMPARE(c.worseLevel, 0);
@@ -758,18 +765,21 @@ void TestSolver::sharedHumanoidTargetsSettleWithinTheBudget()
     //   that gains too little goes back to Gauss–Newton;
     // - iCub's 643, 1.6 m out of reach: Newton's steps shrank by 2/3 an iteration toward a
     //   degenerate minimum (263 iterations), until they were offered their extrapolation;
-    // - Wolfgang's 152, reached: its rest pose moved 2.3e-5 rad in 10 more iterations
+    // - Wolfgang's 152, reached: its rest pose moved 2.3e-5 rad in 10 more iterations;
+    // and of the 2000 after them (bench_reach 3000), iCub's 2552 and 2840, reached in the end: hand
+    // steps that won less than 5e-10 m while raising the levels above by up to 5e-12 m spent the
+    // budget (before such gains bought no rise beyond rounding)
     MARIONETTE_REQUIRE_SHARED_ROBOTS();
-    const std::vector<std::pair<test::Humanoid, std::vector<int>>> cases = {{test::humanoids()[2], {477, 623, 643, 817, 953}},
+    const std::vector<std::pair<test::Humanoid, std::vector<int>>> cases = {{test::humanoids()[2], {477, 623, 643, 817, 953, 2552, 2840}},
                                                                            {test::humanoids()[1], {152}}};
     for (const auto& [robot, indices] : cases) {
         auto loaded = loadUrdfFile(test::sharedRobotPath(QString::fromStdString(robot.urdf)));
         QVERIFY2(loaded.ok(), loaded ? "" : loaded.error().message().c_str());
         const Model& model = *loaded->model;
         Solver solver(loaded->model);
-        const auto thousand = test::handTargets(model, robot, 500, 16);
+        const auto targets = test::handTargets(model, robot, 1500, 16);
         for (int i : indices) {
-            const test::SweepCase c = test::sweepCase(solver, model, robot, thousand[i]);
+            const test::SweepCase c = test::sweepCase(solver, model, robot, targets[i]);
             const QString what = QString::fromStdString(robot.name) + QString(" target %1").arg(i);
             QVERIFY2(c.status != SolveStatus::BudgetExhausted, qPrintable(what + QString(": %1 iterations, hand %2 m short").arg(c.iterations).arg(c.handResidual)));
             QVERIFY2(c.settled, qPrintable(what + QString(": 10 more iterations move a joint by %1").arg(c.lastMotion)));
