@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <random>
@@ -366,6 +367,13 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
     constexpr double kJumpFactor = 4.0;
     constexpr int kContinuationSteps = 8; // solves from one key to the next, the last at the key
     constexpr double kRestartSpread = 0.6; // rad (or m) about the rest pose, inside the limits
+    // how closely a segment played in joint space follows the branch task space would: per joint,
+    // as the import keeps a trajectory (rad, m), and the frames per second it is walked at (at least)
+    constexpr double kFollowToleranceRad = 0.5 * 3.14159265358979323846 / 180.0;
+    constexpr double kFollowToleranceM = 0.0005;
+    constexpr double kFollowRate = 60.0;
+    constexpr double kFollowSlower = 2.0; // the most a followed branch may slow the clip (check --fix-timing)
+    constexpr double kFollowMargin = 0.1; // s about the segment where the keys' limits are checked
     for (const Clip& clip : source.clips) {
         Clip mapped = clip;
         mapped.keyframes.clear();
@@ -481,17 +489,181 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                     out.targets[task.id] = found->second;
             }
         }
-        // segments whose targets leave the reach between the keys play in joint space
+        // A segment that cannot play in task space plays in joint space along the path task space
+        // would follow if it kept to one branch: the segment's targets walked frame by frame, each
+        // solved from the frame before (continuation: forwards from the first key and backwards
+        // from the last, joined where the two come closest), and that joint path kept as keys
+        // spaced evenly, as few as keep the smooth curve through them within kFollowTolerance of
+        // it. Where the path moves faster than the joints can (a limb at the edge of its reach
+        // turning about itself, a joint riding its limit), half as many keys, then a quarter, and
+        // so on, until the segment plays within the joints' velocity and acceleration limits at
+        // most kFollowSlower times slower (what `check --fix-timing` then applies); when none
+        // does, the blend of the two keys' poses. The keys added are listed with the segment.
         project.stack.stack = stack;
         ClipEvaluation evaluation;
         const SolveFunction solve = solverFunction(solver);
+        Eigen::VectorXd follow = Eigen::VectorXd::Constant(target.dofCount(), kFollowToleranceRad);
+        for (int d = 0; d < target.dofCount(); ++d)
+            if (target.joints[target.dofJoints[d]].type == JointType::Prismatic)
+                follow[d] = kFollowToleranceM;
+        std::set<std::string> followed; // the keys that start a segment of a followed branch
+        // how far a clip's baked frames between two clip times break the joints' limits: the worst
+        // velocity or acceleration over its limit (0 when within them; infinite for a position limit,
+        // a collision or a task)
+        auto severity = [&](const Clip& candidate, double t0, double t1) -> Result<double> {
+            auto baked = bakeClip(project, target, candidate, solve, BakeOptions{});
+            if (!baked)
+                return Error{"", "clip '" + clip.id + "'", baked.error().message()};
+            const FeasibilityReport check = checkFeasibility(project, target, baked.value());
+            const int last = baked->frameCount() - 1;
+            double worst = 0.0;
+            for (const Violation& violation : check.violations) {
+                if (baked->clipTimes[std::clamp(violation.lastFrame, 0, last)] < t0 || baked->clipTimes[std::clamp(violation.firstFrame, 0, last)] > t1)
+                    continue;
+                const bool rate = violation.kind == ViolationKind::VelocityLimit || violation.kind == ViolationKind::AccelerationLimit;
+                const double ratio = std::abs(violation.worstValue) / violation.limit;
+                const double slower = violation.kind == ViolationKind::AccelerationLimit ? std::sqrt(ratio) : ratio;
+                worst = std::max(worst, rate && violation.limit > 0.0 ? slower : std::numeric_limits<double>::infinity());
+            }
+            return worst;
+        };
+        auto followBranch = [&](std::size_t k, JointSpaceSegment& segment) -> std::optional<Error> {
+            const Keyframe from = mapped.keyframes[k];
+            const Keyframe to = mapped.keyframes[k + 1];
+            const double length = to.time - from.time;
+            const int steps = std::max(kSegmentProbes, int(std::ceil(length * std::max(clip.frameRate, kFollowRate))));
+            std::vector<double> times(steps + 1);
+            Eigen::MatrixXd path(target.dofCount(), steps + 1);
+            std::vector<std::map<std::string, TaskTarget>> aimedAt(steps + 1);
+            // walked forwards from the first key and backwards from the last, the two joined where
+            // they come closest (the same branch, when both keep to it)
+            for (int j = 0; j <= steps; ++j) {
+                times[j] = j == steps ? to.time : from.time + length * j / steps;
+                applyKeyframes(mapped, times[j], stack, walk);
+                for (const Task& task : walk.tasks)
+                    if (task.kind != TaskKind::Posture && task.kind != TaskKind::LoopClosure)
+                        aimedAt[j][task.id] = targetOf(task);
+            }
+            Eigen::MatrixXd forwards(target.dofCount(), steps + 1), backwards(target.dofCount(), steps + 1);
+            forwards.col(0) = from.q;
+            backwards.col(steps) = to.q;
+            for (int pass = 0; pass < 2; ++pass) {
+                Eigen::MatrixXd& walked = pass == 0 ? forwards : backwards;
+                for (int i = 1; i <= steps; ++i) {
+                    const int j = pass == 0 ? i : steps - i;
+                    applyKeyframes(mapped, times[j], stack, walk);
+                    auto solved = solver.solve(walk, walked.col(pass == 0 ? j - 1 : j + 1), project.stack.options);
+                    if (!solved)
+                        return Error{"", "clip '" + clip.id + "' at " + formatFixed(times[j]) + " s", solved.error().message()};
+                    walked.col(j) = solved->q;
+                }
+            }
+            int join = steps;
+            double gap = std::numeric_limits<double>::infinity();
+            for (int j = 1; j <= steps; ++j)
+                if (const double g = (forwards.col(j) - backwards.col(j)).lpNorm<Eigen::Infinity>(); g < gap) {
+                    gap = g;
+                    join = j;
+                }
+            path.leftCols(join) = forwards.leftCols(join);
+            path.rightCols(steps + 1 - join) = backwards.rightCols(steps + 1 - join);
+            std::vector<int> kept;
+            // the clip with n - 1 keys spaced evenly over the segment
+            Clip trial;
+            auto place = [&](int n) {
+                kept.clear();
+                for (int i = 0; i <= n; ++i)
+                    kept.push_back(int(std::lround(double(i) * steps / n)));
+                trial = mapped;
+                Keyframe& first = trial.keyframes[k];
+                first.space = InterpolationSpace::Joint;
+                if (first.interpolation != Interpolation::Step)
+                    first.interpolation = Interpolation::Smooth;
+                const std::vector<std::string> active = first.activeTasks;
+                const Interpolation interpolation = first.interpolation;
+                for (std::size_t i = 1; i + 1 < kept.size(); ++i) {
+                    const int j = kept[i];
+                    Keyframe key;
+                    key.id = trial.freshKeyframeId();
+                    key.time = times[j];
+                    key.q = path.col(j);
+                    key.targets = aimedAt[j];
+                    for (const Task& task : stack.tasks)
+                        if (task.kind == TaskKind::Posture)
+                            key.targets[task.id].restPose = key.q;
+                    key.activeTasks = active;
+                    key.interpolation = interpolation;
+                    key.space = InterpolationSpace::Joint;
+                    trial.putKeyframe(std::move(key));
+                }
+            };
+            auto strays = [&] {
+                for (int j = 1; j < steps; ++j) {
+                    sampleJointSpace(trial, times[j], evaluation.q);
+                    if (((evaluation.q - path.col(j)).array().abs() > follow.array()).any())
+                        return true;
+                }
+                return false;
+            };
+            int faithful = 1;
+            for (; faithful < steps; ++faithful) {
+                place(faithful);
+                if (from.interpolation == Interpolation::Step || !strays())
+                    break;
+            }
+            // a segment between two keys that swings a joint past its limit goes straight instead
+            auto straighten = [&] {
+                for (std::size_t i = k; i + 1 < kept.size() + k; ++i) {
+                    Keyframe& key = trial.keyframes[i];
+                    if (key.interpolation != Interpolation::Smooth)
+                        continue;
+                    const double span = trial.keyframes[i + 1].time - key.time;
+                    for (int j = 1; j < kSegmentProbes; ++j) {
+                        sampleJointSpace(trial, key.time + span * j / kSegmentProbes, evaluation.q);
+                        if ((evaluation.q - target.clamp(evaluation.q)).lpNorm<Eigen::Infinity>() > 0.0) {
+                            key.interpolation = Interpolation::Linear;
+                            break;
+                        }
+                    }
+                }
+            };
+            // the most faithful of the curves that play within the joints' limits: keys as many as
+            // the tolerance asks for, then half as many, and so on; none when even one breaks them
+            // (the blend of the two keys' poses, not the path)
+            int chosen = 0;
+            for (int n = faithful; n >= 2 && from.interpolation != Interpolation::Step; n /= 2) {
+                place(n);
+                straighten();
+                auto worst = severity(trial, from.time - kFollowMargin, to.time + kFollowMargin);
+                if (!worst)
+                    return worst.error();
+                if (*worst <= kFollowSlower) {
+                    chosen = n;
+                    break;
+                }
+            }
+            if (chosen == 0) {
+                Clip blend = mapped;
+                blend.keyframes[k].space = InterpolationSpace::Joint;
+                mapped = std::move(blend);
+                return std::nullopt;
+            }
+            for (std::size_t i = 1; i + 1 < kept.size(); ++i)
+                segment.viaKeys.push_back(trial.keyframes[k + i].id);
+            followed.insert(from.id);
+            followed.insert(segment.viaKeys.begin(), segment.viaKeys.end());
+            mapped = std::move(trial);
+            return std::nullopt;
+        };
+        // segments whose targets leave the reach between the keys play in joint space
         const double reach = std::max(project.stack.options.tolerance, 1e-9);
+        std::vector<std::pair<std::size_t, JointSpaceSegment>> unreached;
         for (std::size_t k = 0; k + 1 < mapped.keyframes.size(); ++k) {
             Keyframe& from = mapped.keyframes[k];
             const Keyframe& to = mapped.keyframes[k + 1];
             if (from.space != InterpolationSpace::Task)
                 continue;
-            JointSpaceSegment worst{clip.id, from.id, to.id, from.time, to.time, "", 0.0, 0.0, "out of reach"};
+            JointSpaceSegment worst{clip.id, from.id, to.id, from.time, to.time, "", 0.0, 0.0, "out of reach", {}};
             for (int j = 1; j < kSegmentProbes; ++j) {
                 const double time = from.time + (to.time - from.time) * j / kSegmentProbes;
                 if (auto error = evaluateClip(project, target, mapped, time, solve, evaluation))
@@ -500,14 +672,19 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                     continue;
                 for (const TaskReport& task : evaluation.solve->tasks) {
                     if (aimed(evaluation.stack.find(task.id)) && task.residual > reach && task.residual > worst.value)
-                        worst = {clip.id, from.id, to.id, from.time, to.time, task.id, task.residual, time, "out of reach"};
+                        worst = {clip.id, from.id, to.id, from.time, to.time, task.id, task.residual, time, "out of reach", {}};
                 }
             }
-            if (!worst.subject.empty()) {
-                from.space = InterpolationSpace::Joint;
-                report.jointSegments.push_back(worst);
-            }
+            if (!worst.subject.empty())
+                unreached.emplace_back(k, worst);
         }
+        // last first, so that the keys added leave the indices before them as they are
+        for (auto it = unreached.rbegin(); it != unreached.rend(); ++it) {
+            if (auto error = followBranch(it->first, it->second))
+                return *error;
+        }
+        for (auto& [k, segment] : unreached)
+            report.jointSegments.push_back(std::move(segment));
         // a joint-space segment eases through its keys (minimum jerk) where the smooth curve through
         // them would swing a joint past its limits
         auto easeJointSegments = [&] {
@@ -519,7 +696,8 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                 for (int j = 1; j < 4 * kSegmentProbes; ++j) {
                     sampleJointSpace(mapped, from.time + length * j / (4 * kSegmentProbes), evaluation.q);
                     if ((evaluation.q - target.clamp(evaluation.q)).lpNorm<Eigen::Infinity>() > 0.0) {
-                        from.interpolation = Interpolation::MinimumJerk;
+                        // on a followed branch, which a joint rides along its limit: straight to the next key
+                        from.interpolation = followed.count(from.id) ? Interpolation::Linear : Interpolation::MinimumJerk;
                         break;
                     }
                 }
@@ -543,14 +721,17 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                     continue;
                 const double at = baked->clipTimes[std::clamp(violation.worstFrame, 0, baked->frameCount() - 1)];
                 for (std::size_t k = 0; k + 1 < mapped.keyframes.size(); ++k) {
-                    Keyframe& from = mapped.keyframes[k];
+                    const Keyframe& from = mapped.keyframes[k];
                     const Keyframe& to = mapped.keyframes[k + 1];
                     if (from.space != InterpolationSpace::Task || at < from.time || at > to.time)
                         continue;
-                    from.space = InterpolationSpace::Joint;
-                    report.jointSegments.push_back(
-                        {clip.id, from.id, to.id, from.time, to.time, violation.subject, violation.worstValue, at, std::string(toString(violation.kind))});
+                    JointSpaceSegment segment{clip.id,           from.id, to.id, from.time, to.time, violation.subject, violation.worstValue,
+                                              at,                std::string(toString(violation.kind)), {}};
+                    if (auto error = followBranch(k, segment))
+                        return *error;
+                    report.jointSegments.push_back(std::move(segment));
                     switched = true;
+                    break;
                 }
             }
             if (!switched)
@@ -591,7 +772,11 @@ std::string retargetReportText(const RetargetReport& report)
         else
             text << segment.subject << " jumps between two frames in task space (" << segment.why << ", " << formatFixed(segment.value) << " at "
                  << formatFixed(segment.at) << " s)";
-        text << ", played in joint space between the keys' poses\n";
+        if (segment.viaKeys.empty())
+            text << ", played in joint space between the keys' poses\n";
+        else
+            text << ", played in joint space along the branch task space follows, through " << segment.viaKeys.size() << " keys added ("
+                 << segment.viaKeys.front() << " to " << segment.viaKeys.back() << ")\n";
     }
     return text.str();
 }
@@ -615,7 +800,8 @@ json retargetReportJson(const RetargetReport& report)
                             {"why", g.why},
                             {"subject", g.subject},
                             {"value", g.value},
-                            {"at_s", g.at}});
+                            {"at_s", g.at},
+                            {"keys_added", g.viaKeys}});
     return {{"links", links},
             {"tasks", tasks},
             {"dropped", report.dropped},

@@ -8,6 +8,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QRegularExpression>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -233,7 +234,8 @@ void TestCliMotion::retargetedSamplesPassCheck_data()
 void TestCliMotion::retargetedSamplesPassCheck()
 {
     // every sample carried over to each humanoid in ../shared/robots is feasible there, its
-    // self-collisions included, as the user runs it: retarget, then check
+    // self-collisions included, as the user runs it: retarget, then check, with --fix-timing where
+    // the robot's joints are slower than the path (at most twice as slow)
     QFETCH(QString, project);
     QFETCH(QString, robot);
     if (!test::haveSharedRobots()) {
@@ -245,9 +247,18 @@ void TestCliMotion::retargetedSamplesPassCheck()
     const QString out = dir.filePath("retargeted.marionette");
     const Run retarget = cli({"retarget", sample(qPrintable(project + ".marionette")), "--robot", QString::fromStdString(test::sharedRobotPath(robot)), "-o", out});
     QVERIFY2(retarget.exitCode == 0, retarget.err.constData());
-    const Run check = cli({"check", out}, {}, 600000);
+    const QString fixed = dir.filePath("fixed.marionette");
+    const Run check = cli({"check", out, "--fix-timing", "-o", fixed}, {}, 600000);
     QVERIFY2(check.exitCode == 0, (check.out + check.err).constData());
-    QVERIFY(QString::fromUtf8(check.out).contains(": feasible"));
+    const QString text = QString::fromUtf8(check.out);
+    const QRegularExpressionMatch scaled = QRegularExpression("time scaled by ([0-9.]+)").match(text);
+    if (scaled.hasMatch()) {
+        QVERIFY2(text.contains("after the fix: clip") && text.contains("Hz: feasible"), check.out.constData());
+        QVERIFY2(scaled.captured(1).toDouble() <= 2.0, check.out.constData());
+        qInfo("%s: feasible %s times slower", qPrintable(project), qPrintable(scaled.captured(1)));
+    } else {
+        QVERIFY2(text.contains(": feasible"), check.out.constData());
+    }
 }
 
 QTEST_GUILESS_MAIN(TestCliMotion)

@@ -145,7 +145,15 @@ void TestRetarget::samplesOnOtherHumanoids()
 
     const Clip& sourceClip = source->project.clips.front();
     const Clip& targetClip = project->clips.front();
-    QCOMPARE(targetClip.keyframes.size(), sourceClip.keyframes.size());
+    // the source's keys, in order, and the keys added on the segments played in joint space
+    std::size_t added = 0;
+    for (const JointSpaceSegment& segment : report.jointSegments)
+        added += segment.viaKeys.size();
+    QCOMPARE(targetClip.keyframes.size(), sourceClip.keyframes.size() + added);
+    for (std::size_t k = 0; k < sourceClip.keyframes.size(); ++k) {
+        const Keyframe* key = targetClip.findKeyframe(sourceClip.keyframes[k].id);
+        QVERIFY(key && key->time == sourceClip.keyframes[k].time);
+    }
     Solver sourceSolver(source->model), targetSolver(target);
     BakeOptions options;
     options.rate = 30.0;
@@ -162,11 +170,10 @@ void TestRetarget::samplesOnOtherHumanoids()
         if (sourceStill)
             QVERIFY2((t.otherFoot.col(f) - t.otherFoot.col(f - 1)).norm() < 1e-3, qPrintable(QString("the other foot slides at frame %1").arg(f)));
     }
-    // hands: displacement from the first frame over arm reach, within 0.2 of the source's in
-    // task-space frames, plus what the report says is out of the target's reach (iCub's shoulders
-    // cannot bring its hands to the hug's midline: its keys there miss by 78 mm). Segments the
-    // report lists as played in joint space follow the keys' poses, not the path: every one is
-    // listed, and how far their hands stray is measured (the developer guide has the figures).
+    // hands: displacement from the first frame over arm reach, within 0.2 of the source's at every
+    // frame, plus what the report says is out of the target's reach (iCub's shoulders cannot bring
+    // its hands to the hug's midline: its keys there miss by 78 mm); in the segments played in
+    // joint space too, which follow the branch task space would through the keys added
     double unmet = 0.0;
     for (const UnmetTarget& miss : report.unmet)
         if (miss.clip == targetClip.id)
@@ -179,24 +186,28 @@ void TestRetarget::samplesOnOtherHumanoids()
             double& bound = targetBaked->spaces[f] == InterpolationSpace::Task || sourceBaked->spaces[f] == InterpolationSpace::Joint ? worst : worstJoint;
             bound = std::max(bound, (a - b).norm());
         }
-    qInfo("%s: the hand paths differ by at most %.3g arm reach in task space, %.3g in %zu segment(s) played in joint space", qPrintable(sample),
-          worst, worstJoint, report.jointSegments.size());
+    qInfo("%s: the hand paths differ by at most %.3g arm reach in task space, %.3g in %zu segment(s) played in joint space (%zu keys added), %.3g out of reach",
+          qPrintable(sample), worst, worstJoint, report.jointSegments.size(), added, unmet);
     QVERIFY2(worst <= 0.2 + unmet, qPrintable(QString("hand paths differ by %1 arm reach, %2 out of reach").arg(worst).arg(unmet)));
-    for (std::size_t k = 0; k + 1 < targetClip.keyframes.size(); ++k) {
-        const Keyframe& key = targetClip.keyframes[k];
+    QVERIFY2(worstJoint <= 0.2 + unmet, qPrintable(QString("in joint space, hand paths differ by %1 arm reach, %2 out of reach").arg(worstJoint).arg(unmet)));
+    for (std::size_t k = 0; k + 1 < sourceClip.keyframes.size(); ++k) {
+        const Keyframe& key = *targetClip.findKeyframe(sourceClip.keyframes[k].id);
         const bool listed = std::any_of(report.jointSegments.begin(), report.jointSegments.end(),
                                         [&](const JointSpaceSegment& g) { return g.clip == targetClip.id && g.fromKey == key.id; });
         if (key.space == InterpolationSpace::Joint && sourceClip.keyframes[k].space == InterpolationSpace::Task && !listed)
             QFAIL(qPrintable(QString("the segment from key %1 plays in joint space, but the report does not list it").arg(QString::fromStdString(key.id))));
     }
 
-    // the retargeted clip is feasible on the target (the self-collision check, which reads meshes,
-    // is test_cli_motion's); at 100 Hz, as 'marionette-cli check' bakes
+    // the retargeted clip is feasible on the target after 'check --fix-timing' (the self-collision
+    // check, which reads meshes, is test_cli_motion's), at most twice as slow; at 100 Hz, as
+    // 'marionette-cli check' bakes
     options.rate = 100.0;
-    auto checked = bakeClip(project.value(), *target, targetClip, solverFunction(targetSolver), options);
-    QVERIFY(checked);
-    const FeasibilityReport feasibility = checkFeasibility(project.value(), *target, checked.value());
-    QVERIFY2(feasibility.feasible(), reportToText(feasibility).c_str());
+    Clip timed = targetClip;
+    auto fixed = fixTiming(project.value(), *target, timed, solverFunction(targetSolver), options);
+    QVERIFY(fixed);
+    qInfo("%s: played %.3g times slower", qPrintable(sample), fixed->factor);
+    QVERIFY2(fixed->report.feasible(), reportToText(fixed->report).c_str());
+    QVERIFY2(fixed->factor <= 2.0, qPrintable(QString("played %1 times slower").arg(fixed->factor)));
 }
 
 void TestRetarget::armIsNotRetargeted()

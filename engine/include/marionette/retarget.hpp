@@ -40,10 +40,12 @@ struct UnmetTarget {
     double residual = 0.0; // m or rad (mixed for poses): how far the closest reachable pose is
 };
 
-// A task-space segment the target robot cannot follow, played in joint space between its keys'
-// poses instead: a target between its keys lies out of reach (where the closest reachable pose may
-// switch from one branch of a limb to another between two frames), or its baked frames jump past a
-// joint's position, velocity or acceleration limit.
+// A task-space segment the target robot cannot follow, played in joint space instead: a target
+// between its keys lies out of reach (where the closest reachable pose may switch from one branch
+// of a limb to another between two frames), or its baked frames jump past a joint's position,
+// velocity or acceleration limit. It follows the branch task space would through keys added
+// between the two (viaKeys), or, where that branch moves faster than the joints can even twice as
+// slow, the blend of the two keys' poses (no keys added).
 struct JointSpaceSegment {
     std::string clip;
     std::string fromKey, toKey;
@@ -52,6 +54,7 @@ struct JointSpaceSegment {
     double value = 0.0;          // by how much the task misses (m or rad, mixed for poses), or the joint's worst value (its limit's unit)
     double at = 0.0;             // s, clip time of the worst frame
     std::string why;             // "out of reach", or the kind of limit the jump breaks
+    std::vector<std::string> viaKeys; // ids of the keys added between the two, on the branch followed
 };
 
 struct RetargetReport {
