@@ -632,6 +632,8 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
             // (the blend of the two keys' poses, not the path)
             int chosen = 0;
             for (int n = faithful; n >= 2 && from.interpolation != Interpolation::Step; n /= 2) {
+                if (progress && !progress(report.keys, totalKeys)) // each try bakes the clip: a chance to cancel
+                    return Error{"", "", "retargeting cancelled"};
                 place(n);
                 straighten();
                 auto worst = severity(trial, from.time - kFollowMargin, to.time + kFollowMargin);
