@@ -740,6 +740,15 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                 break;
         }
         easeJointSegments();
+        // how much slower the clip must play to keep within the joints' limits (check --fix-timing)
+        {
+            auto baked = bakeClip(project, target, mapped, solve, BakeOptions{});
+            if (!baked)
+                return Error{"", "clip '" + clip.id + "'", baked.error().message()};
+            const double factor = checkFeasibility(project, target, baked.value()).timingFactor;
+            if (factor > 1.0)
+                report.slower.emplace_back(clip.id, factor);
+        }
         project.clips.push_back(std::move(mapped));
     }
     if (reportOut)
@@ -766,6 +775,9 @@ std::string retargetReportText(const RetargetReport& report)
     for (const UnmetTarget& unmet : report.unmet)
         text << "  clip " << unmet.clip << " key " << unmet.key << " at " << formatFixed(unmet.time) << " s: " << unmet.task << " misses by "
              << formatFixed(unmet.residual) << " (m or rad), kept at the closest reachable pose\n";
+    for (const auto& [clip, factor] : report.slower)
+        text << "clip " << clip << ": plays within its joints' velocity and acceleration limits " << formatFixed(factor)
+             << " times slower (check --fix-timing)\n";
     for (const JointSpaceSegment& segment : report.jointSegments) {
         text << "  clip " << segment.clip << " from key " << segment.fromKey << " to " << segment.toKey << " (" << formatFixed(segment.from) << " s to "
              << formatFixed(segment.to) << " s): ";
@@ -792,6 +804,9 @@ json retargetReportJson(const RetargetReport& report)
         tasks[id] = what;
     for (const UnmetTarget& u : report.unmet)
         unmet.push_back({{"clip", u.clip}, {"key", u.key}, {"time_s", u.time}, {"task", u.task}, {"residual", u.residual}});
+    json slower = json::object();
+    for (const auto& [clip, factor] : report.slower)
+        slower[clip] = factor;
     json segments = json::array();
     for (const JointSpaceSegment& g : report.jointSegments)
         segments.push_back({{"clip", g.clip},
@@ -815,7 +830,8 @@ json retargetReportJson(const RetargetReport& report)
             {"keys", report.keys},
             {"unmet", unmet},
             {"joint_space_segments", segments},
-            {"rest_contacts", report.restContacts}};
+            {"rest_contacts", report.restContacts},
+            {"slower", slower}};
 }
 
 } // namespace marionette

@@ -208,6 +208,12 @@ void TestRetarget::samplesOnOtherHumanoids()
     qInfo("%s: played %.3g times slower", qPrintable(sample), fixed->factor);
     QVERIFY2(fixed->report.feasible(), reportToText(fixed->report).c_str());
     QVERIFY2(fixed->factor <= 2.0, qPrintable(QString("played %1 times slower").arg(fixed->factor)));
+    // and the report says so
+    double said = 1.0;
+    for (const auto& [clip, factor] : report.slower)
+        if (clip == targetClip.id)
+            said = factor;
+    QVERIFY2(std::abs(said - fixed->factor) <= 0.01 * fixed->factor, qPrintable(QString("the report says %1 times slower").arg(said)));
 }
 
 void TestRetarget::armIsNotRetargeted()

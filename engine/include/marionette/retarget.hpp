@@ -68,6 +68,9 @@ struct RetargetReport {
     std::vector<JointSpaceSegment> jointSegments;
     // link pairs ("a / b") in contact at the target's rest pose, which the project leaves unchecked
     std::vector<std::string> restContacts;
+    // clips that keep within the target's joint velocity and acceleration limits only played
+    // slower: clip id → the factor (what check --fix-timing applies)
+    std::vector<std::pair<std::string, double>> slower;
 };
 
 // The project for the robot at `urdfPath`, to be saved at `projectPath`. `tolerance` (m or rad):
