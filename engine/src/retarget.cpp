@@ -507,9 +507,10 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
             if (target.joints[target.dofJoints[d]].type == JointType::Prismatic)
                 follow[d] = kFollowToleranceM;
         std::set<std::string> followed; // the keys that start a segment of a followed branch
-        // how far a clip's baked frames between two clip times break the joints' limits: the worst
-        // velocity or acceleration over its limit (0 when within them; infinite for a position limit,
-        // a collision or a task)
+        // how much slower a clip's baked frames between two clip times must play to keep within the
+        // joints' limits: the worst velocity over its limit, or the square root of the worst
+        // acceleration over its limit (0 when within them; infinite for a position limit, a
+        // collision or a task, which no timing mends)
         auto severity = [&](const Clip& candidate, double t0, double t1) -> Result<double> {
             auto baked = bakeClip(project, target, candidate, solve, BakeOptions{});
             if (!baked)
