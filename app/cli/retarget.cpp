@@ -59,7 +59,7 @@ int runRetarget(const Arguments& args)
     auto project = retargetProject(
         source->project, *source->model, target->model, *robot, *out, &report, *tolerance,
         [](int done, int total) {
-            std::cerr << "\rkeys re-solved: " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
+            std::cerr << "\rretargeting: " << done << "/" << total << " keys and segments" << (done == total ? "\n" : "") << std::flush;
             return true;
         },
         &target->setup.roles,

@@ -313,9 +313,12 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
     for (const Task& task : stack.tasks)
         if (task.kind == TaskKind::LoopClosure)
             loops.insert(task.id);
-    int totalKeys = 0;
+    // progress counts the keys re-solved, then the segments between them decided (played in task
+    // space, or in joint space along the branch followed)
+    int totalSteps = 0, done = 0;
     for (const Clip& clip : source.clips)
-        totalKeys += int(clip.keyframes.size());
+        totalSteps += std::max(0, 2 * int(clip.keyframes.size()) - 1);
+    auto advance = [&] { return !progress || progress(++done, totalSteps); };
     // A key is solved from the key before. Where a target stays out of reach, the solve may have
     // stopped at a local optimum the arm cannot leave (iCub's straight arm on its elbow limit, the
     // bent arm that reaches lying past a turn of the shoulder), so the key is solved again from
@@ -452,7 +455,7 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
             solves.push_back(std::move(best));
             mapped.keyframes.push_back(std::move(out));
             ++report.keys;
-            if (progress && !progress(report.keys, totalKeys))
+            if (!advance())
                 return Error{"", "", "retargeting cancelled"};
         }
         // backwards: a key still out of reach tries the next key's pose
@@ -633,7 +636,7 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
             // (the blend of the two keys' poses, not the path)
             int chosen = 0;
             for (int n = faithful; n >= 2 && from.interpolation != Interpolation::Step; n /= 2) {
-                if (progress && !progress(report.keys, totalKeys)) // each try bakes the clip: a chance to cancel
+                if (progress && !progress(done, totalSteps)) // each try bakes the clip: a chance to cancel
                     return Error{"", "", "retargeting cancelled"};
                 place(n);
                 straighten();
@@ -681,10 +684,15 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
             if (!worst.subject.empty())
                 unreached.emplace_back(k, worst);
         }
+        for (std::size_t k = 0; k + unreached.size() + 1 < mapped.keyframes.size(); ++k)
+            if (!advance())
+                return Error{"", "", "retargeting cancelled"};
         // last first, so that the keys added leave the indices before them as they are
         for (auto it = unreached.rbegin(); it != unreached.rend(); ++it) {
             if (auto error = followBranch(it->first, it->second))
                 return *error;
+            if (!advance())
+                return Error{"", "", "retargeting cancelled"};
         }
         for (auto& [k, segment] : unreached)
             report.jointSegments.push_back(std::move(segment));

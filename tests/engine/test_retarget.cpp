@@ -33,6 +33,7 @@ private slots:
     void samplesOnOtherHumanoids_data();
     void samplesOnOtherHumanoids();
     void armIsNotRetargeted();
+    void progressReachesTheEndAndCancels();
     void jointsMatchByHowTheyMove_data();
     void jointsMatchByHowTheyMove();
     void armReachIsTheStraightArm();
@@ -224,6 +225,40 @@ void TestRetarget::armIsNotRetargeted()
     auto project = retargetProject(source->project, *source->model, kid, test::robotPath("kid/kid.urdf"), "/tmp/x.marionette");
     QVERIFY(!project);
     QVERIFY2(QString::fromStdString(project.error().message()).contains("only humanoids are retargeted"), project.error().message().c_str());
+}
+
+void TestRetarget::progressReachesTheEndAndCancels()
+{
+    // the hug on iCub follows the branch of every segment it plays in joint space, the long part of
+    // a retarget: progress goes on through it, and a cancel there is heard
+    if (!requireSharedRobots())
+        QSKIP("../shared/robots is absent");
+    auto source = loadProject((test::robotsDir() + "/../resources/projects/kid_hug.marionette").toStdString());
+    QVERIFY(source);
+    const std::string urdf = test::sharedRobotPath(icub);
+    const auto target = loadQuietly(urdf);
+    std::vector<std::pair<int, int>> calls;
+    RetargetReport report;
+    auto project = retargetProject(source->project, *source->model, target, urdf, "/tmp/retargeted.marionette", &report, 1e-3,
+                                   [&](int done, int total) {
+                                       calls.emplace_back(done, total);
+                                       return true;
+                                   });
+    QVERIFY(project);
+    QVERIFY(!report.jointSegments.empty());
+    const int keys = int(source->project.clips.front().keyframes.size());
+    QVERIFY(!calls.empty());
+    QCOMPARE(calls.back(), std::make_pair(2 * keys - 1, 2 * keys - 1)); // every key, then every segment
+    for (std::size_t i = 1; i < calls.size(); ++i)
+        QVERIFY(calls[i].first >= calls[i - 1].first && calls[i].second == calls.front().second);
+    const auto afterKeys = std::count_if(calls.begin(), calls.end(), [&](const std::pair<int, int>& call) { return call.first >= keys; });
+    QVERIFY2(afterKeys > keys, "progress stands still while the segments are followed");
+
+    // cancelled after the first segment followed: no project, the reason said
+    auto cancelled = retargetProject(source->project, *source->model, target, urdf, "/tmp/retargeted.marionette", nullptr, 1e-3,
+                                     [&](int done, int) { return done <= keys + 1; });
+    QVERIFY(!cancelled);
+    QVERIFY2(QString::fromStdString(cancelled.error().message()).contains("cancelled"), cancelled.error().message().c_str());
 }
 
 QTEST_GUILESS_MAIN(TestRetarget)

@@ -76,7 +76,8 @@ struct RetargetReport {
 // The project for the robot at `urdfPath`, to be saved at `projectPath`. `tolerance` (m or rad):
 // a key whose task misses its target by more is listed and its target moved to the reached one.
 // Fails when the source robot's hands or feet have no counterpart on the target. `progress`, when
-// given, is called after each key with (keys done, keys in all); answering false cancels.
+// given, is called with (steps done, steps in all) after each key re-solved and each segment
+// between two keys settled, and while a segment's branch is followed; answering false cancels.
 // The roles (roles.hpp) are the robot setup's: the source project's saved roles when it has them,
 // and `targetRoles` for the target (its setup's, with an SRDF's roles applied), detected when null.
 // `readMesh` reads the target's mesh files for its collision model (STL is read without it).

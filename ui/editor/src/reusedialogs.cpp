@@ -152,7 +152,7 @@ QString retargetInteractively(QWidget* parent, const Document& current, const QS
     const std::shared_ptr<const Model> sourceModel = current.modelPointer();
     const std::string urdf = robot.toStdString(), out = output.toStdString();
     const UrdfOptions options = urdfOptions(packagePaths);
-    const Outcome outcome = runWithProgress(parent, QObject::tr("Re-solving every key on %1…").arg(QFileInfo(robot).fileName()),
+    const Outcome outcome = runWithProgress(parent, QObject::tr("Re-solving every key and the segments between them on %1…").arg(QFileInfo(robot).fileName()),
                                             [=](const ReuseProgress& progress) -> Outcome {
                                                 auto loaded = loadUrdfFile(urdf, options);
                                                 if (!loaded)
