@@ -531,9 +531,24 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
             }
             return worst;
         };
+        // whether the curve from key i of `c` to the next swings a joint past its limits (probed
+        // `probes` - 1 times)
+        auto swingsPastLimits = [&](const Clip& c, std::size_t i, int probes) {
+            const double length = c.keyframes[i + 1].time - c.keyframes[i].time;
+            for (int j = 1; j < probes; ++j) {
+                sampleJointSpace(c, c.keyframes[i].time + length * j / probes, evaluation.q);
+                if ((evaluation.q - target.clamp(evaluation.q)).lpNorm<Eigen::Infinity>() > 0.0)
+                    return true;
+            }
+            return false;
+        };
         auto followBranch = [&](std::size_t k, JointSpaceSegment& segment) -> std::optional<Error> {
             const Keyframe from = mapped.keyframes[k];
             const Keyframe to = mapped.keyframes[k + 1];
+            if (from.interpolation == Interpolation::Step) { // holds the key: no path to follow
+                mapped.keyframes[k].space = InterpolationSpace::Joint;
+                return std::nullopt;
+            }
             const double length = to.time - from.time;
             const int steps = std::max(kSegmentProbes, int(std::ceil(length * std::max(clip.frameRate, kFollowRate))));
             std::vector<double> times(steps + 1);
@@ -581,10 +596,8 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                 trial = mapped;
                 Keyframe& first = trial.keyframes[k];
                 first.space = InterpolationSpace::Joint;
-                if (first.interpolation != Interpolation::Step)
-                    first.interpolation = Interpolation::Smooth;
+                first.interpolation = Interpolation::Smooth;
                 const std::vector<std::string> active = first.activeTasks;
-                const Interpolation interpolation = first.interpolation;
                 for (std::size_t i = 1; i + 1 < kept.size(); ++i) {
                     const int j = kept[i];
                     Keyframe key;
@@ -596,7 +609,7 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                         if (task.kind == TaskKind::Posture)
                             key.targets[task.id].restPose = key.q;
                     key.activeTasks = active;
-                    key.interpolation = interpolation;
+                    key.interpolation = Interpolation::Smooth;
                     key.space = InterpolationSpace::Joint;
                     trial.putKeyframe(std::move(key));
                 }
@@ -612,30 +625,20 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
             int faithful = 1;
             for (; faithful < steps; ++faithful) {
                 place(faithful);
-                if (from.interpolation == Interpolation::Step || !strays())
+                if (!strays())
                     break;
             }
             // a segment between two keys that swings a joint past its limit goes straight instead
             auto straighten = [&] {
-                for (std::size_t i = k; i + 1 < kept.size() + k; ++i) {
-                    Keyframe& key = trial.keyframes[i];
-                    if (key.interpolation != Interpolation::Smooth)
-                        continue;
-                    const double span = trial.keyframes[i + 1].time - key.time;
-                    for (int j = 1; j < kSegmentProbes; ++j) {
-                        sampleJointSpace(trial, key.time + span * j / kSegmentProbes, evaluation.q);
-                        if ((evaluation.q - target.clamp(evaluation.q)).lpNorm<Eigen::Infinity>() > 0.0) {
-                            key.interpolation = Interpolation::Linear;
-                            break;
-                        }
-                    }
-                }
+                for (std::size_t i = k; i + 1 < kept.size() + k; ++i)
+                    if (swingsPastLimits(trial, i, kSegmentProbes))
+                        trial.keyframes[i].interpolation = Interpolation::Linear;
             };
             // the most faithful of the curves that play within the joints' limits: keys as many as
             // the tolerance asks for, then half as many, and so on; none when even one breaks them
             // (the blend of the two keys' poses, not the path)
             int chosen = 0;
-            for (int n = faithful; n >= 2 && from.interpolation != Interpolation::Step; n /= 2) {
+            for (int n = faithful; n >= 2; n /= 2) {
                 if (progress && !progress(done, totalSteps)) // each try bakes the clip: a chance to cancel
                     return Error{"", "", "retargeting cancelled"};
                 place(n);
@@ -649,9 +652,7 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                 }
             }
             if (chosen == 0) {
-                Clip blend = mapped;
-                blend.keyframes[k].space = InterpolationSpace::Joint;
-                mapped = std::move(blend);
+                mapped.keyframes[k].space = InterpolationSpace::Joint;
                 return std::nullopt;
             }
             for (std::size_t i = 1; i + 1 < kept.size(); ++i)
@@ -703,15 +704,9 @@ Result<Project> retargetProject(const Project& source, const Model& sourceModel,
                 Keyframe& from = mapped.keyframes[k];
                 if (from.space != InterpolationSpace::Joint || from.interpolation != Interpolation::Smooth)
                     continue;
-                const double length = mapped.keyframes[k + 1].time - from.time;
-                for (int j = 1; j < 4 * kSegmentProbes; ++j) {
-                    sampleJointSpace(mapped, from.time + length * j / (4 * kSegmentProbes), evaluation.q);
-                    if ((evaluation.q - target.clamp(evaluation.q)).lpNorm<Eigen::Infinity>() > 0.0) {
-                        // on a followed branch, which a joint rides along its limit: straight to the next key
-                        from.interpolation = followed.count(from.id) ? Interpolation::Linear : Interpolation::MinimumJerk;
-                        break;
-                    }
-                }
+                // on a followed branch, which a joint rides along its limit: straight to the next key
+                if (swingsPastLimits(mapped, k, 4 * kSegmentProbes))
+                    from.interpolation = followed.count(from.id) ? Interpolation::Linear : Interpolation::MinimumJerk;
             }
         };
         // A task-space segment whose baked frames jump (the closest pose switching between two
